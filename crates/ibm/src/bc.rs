@@ -1,0 +1,442 @@
+//! Boundary conditions per domain face, as data, and the ghost-cell updates they imply.
+//!
+//! On the staggered grid a velocity component is *normal* to the faces of its own axis
+//! (its boundary value sits exactly on the boundary face) and *tangential* to the other
+//! two (its first interior value is half a cell inside, and the boundary condition is
+//! imposed through a ghost value half a cell outside):
+//!
+//! | condition | normal component | tangential component (ghost) |
+//! |---|---|---|
+//! | `Periodic` | wrap | wrap |
+//! | `Wall { velocity }` | 0 on the face | `2 U_wall − u_0` (linear, Dirichlet at the face) |
+//! | `FreeSlip` | 0 on the face | `u_0` (zero gradient) |
+//! | `Inflow(profile)` | profile on the face | `2 U_in − u_0` |
+//! | `ConvectiveOutflow` | advanced by `∂u/∂t + U_c ∂u/∂n = 0`, flux-corrected | `u_0` (zero gradient) |
+//!
+//! Ghosts beyond the boundary face of a normal component are the odd reflection about the
+//! boundary value. Pressure (and the pressure correction) is homogeneous Neumann on every
+//! non-periodic face: the boundary-normal velocity is never corrected by the projection.
+
+use crate::error::{Error, Result};
+use crate::field::Field;
+use crate::grid::{Axis, Grid, Location, Side};
+use crate::poisson::{End, LineBc, LineLocation};
+use std::fmt;
+use std::sync::Arc;
+
+/// Prescribed inflow velocity (m/s) on a face.
+#[derive(Clone)]
+pub enum InflowProfile {
+    /// The same velocity vector everywhere on the face.
+    Uniform([f64; 3]),
+    /// Velocity as a function of the position (m) on the face, e.g. a linear shear
+    /// `U + G y` (see [`InflowProfile::linear_shear`]).
+    Function(Arc<dyn Fn([f64; 3]) -> [f64; 3] + Send + Sync>),
+}
+
+impl InflowProfile {
+    /// Streamwise velocity `u_x = speed + gradient · (x_axis − offset)` along `axis`.
+    pub fn linear_shear(speed: f64, gradient: f64, axis: Axis, offset: f64) -> Self {
+        InflowProfile::Function(Arc::new(move |x: [f64; 3]| {
+            [speed + gradient * (x[axis.index()] - offset), 0.0, 0.0]
+        }))
+    }
+
+    pub fn velocity(&self, x: [f64; 3]) -> [f64; 3] {
+        match self {
+            InflowProfile::Uniform(u) => *u,
+            InflowProfile::Function(f) => f(x),
+        }
+    }
+}
+
+impl fmt::Debug for InflowProfile {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            InflowProfile::Uniform(u) => write!(f, "Uniform({u:?})"),
+            InflowProfile::Function(_) => write!(f, "Function(..)"),
+        }
+    }
+}
+
+/// Velocity boundary condition on one face of the domain.
+#[derive(Clone, Debug)]
+pub enum VelocityBc {
+    Periodic,
+    /// No-slip wall, optionally moving tangentially with `velocity` (m/s); the
+    /// component normal to the wall must be zero.
+    Wall { velocity: [f64; 3] },
+    FreeSlip,
+    Inflow(InflowProfile),
+    ConvectiveOutflow,
+}
+
+impl VelocityBc {
+    /// A stationary no-slip wall.
+    pub fn no_slip() -> Self {
+        VelocityBc::Wall { velocity: [0.0; 3] }
+    }
+    fn name(&self) -> &'static str {
+        match self {
+            VelocityBc::Periodic => "periodic",
+            VelocityBc::Wall { .. } => "wall",
+            VelocityBc::FreeSlip => "free-slip",
+            VelocityBc::Inflow(_) => "inflow",
+            VelocityBc::ConvectiveOutflow => "convective outflow",
+        }
+    }
+}
+
+/// How the ghost of a tangential component is set.
+enum Tangential<'a> {
+    Dirichlet(&'a dyn Fn([f64; 3]) -> f64),
+    Neumann,
+}
+
+/// How the boundary value of a normal component is set.
+enum Normal<'a> {
+    Value(&'a dyn Fn([f64; 3]) -> f64),
+    /// Part of the solution (convective outflow): left as it is.
+    Keep,
+}
+
+/// The six face conditions of a box, `faces[axis][side]`.
+#[derive(Clone, Debug)]
+pub struct BoundaryConditions {
+    faces: [[VelocityBc; 2]; 3],
+}
+
+impl Default for BoundaryConditions {
+    /// Fully periodic.
+    fn default() -> Self {
+        BoundaryConditions {
+            faces: std::array::from_fn(|_| [VelocityBc::Periodic, VelocityBc::Periodic]),
+        }
+    }
+}
+
+impl BoundaryConditions {
+    /// Fully periodic box.
+    pub fn periodic() -> Self {
+        Self::default()
+    }
+
+    /// Set the condition on one face.
+    pub fn with(mut self, axis: Axis, side: Side, bc: VelocityBc) -> Self {
+        self.faces[axis.index()][side as usize] = bc;
+        self
+    }
+
+    /// Set both faces of an axis.
+    pub fn with_both(self, axis: Axis, bc: VelocityBc) -> Self {
+        self.with(axis, Side::Low, bc.clone()).with(axis, Side::High, bc)
+    }
+
+    pub fn face(&self, axis: Axis, side: Side) -> &VelocityBc {
+        &self.faces[axis.index()][side as usize]
+    }
+
+    pub fn is_periodic(&self, axis: Axis) -> bool {
+        matches!(self.face(axis, Side::Low), VelocityBc::Periodic)
+    }
+
+    /// Faces with a convective outflow.
+    pub fn outflow_faces(&self) -> impl Iterator<Item = (Axis, Side)> + '_ {
+        Axis::ALL.into_iter().flat_map(move |a| {
+            Side::BOTH
+                .into_iter()
+                .filter(move |&s| matches!(self.face(a, s), VelocityBc::ConvectiveOutflow))
+                .map(move |s| (a, s))
+        })
+    }
+
+    /// Check consistency with the grid.
+    pub fn validate(&self, grid: &Grid) -> Result<()> {
+        let err = |axis, side, reason: String| Error::BoundaryCondition { axis, side, reason };
+        let mut any_inflow = false;
+        for axis in Axis::ALL {
+            let lo = self.face(axis, Side::Low);
+            let hi = self.face(axis, Side::High);
+            let n = grid.n[axis.index()];
+            match (lo, hi) {
+                (VelocityBc::Periodic, VelocityBc::Periodic) => continue,
+                (VelocityBc::Periodic, other) | (other, VelocityBc::Periodic) => {
+                    let side = if matches!(lo, VelocityBc::Periodic) { Side::High } else { Side::Low };
+                    return Err(err(
+                        axis,
+                        side,
+                        format!(
+                            "`{}` faces a periodic face; an axis is periodic on both sides or on neither \
+                             (an inflow or wall cannot sit on a periodic axis)",
+                            other.name()
+                        ),
+                    ));
+                }
+                _ => {}
+            }
+            if axis == Axis::Z && n == 1 {
+                return Err(err(
+                    axis,
+                    Side::Low,
+                    "a 2-D scene (nz = 1) must be periodic in z".into(),
+                ));
+            }
+            if n < grid.ghost.max(2) {
+                return Err(err(
+                    axis,
+                    Side::Low,
+                    format!(
+                        "a non-periodic axis needs at least max(2, ghost layers = {}) cells, got {n}",
+                        grid.ghost
+                    ),
+                ));
+            }
+            for side in Side::BOTH {
+                match self.face(axis, side) {
+                    VelocityBc::Wall { velocity } if velocity[axis.index()] != 0.0 => {
+                        return Err(err(
+                            axis,
+                            side,
+                            format!(
+                                "a wall's velocity must be tangential: its {}-component is {} m/s, allowed 0 \
+                                 (use an inflow to push fluid through a face)",
+                                axis.name(),
+                                velocity[axis.index()]
+                            ),
+                        ))
+                    }
+                    VelocityBc::Wall { velocity } if velocity.iter().any(|v| !v.is_finite()) => {
+                        return Err(err(axis, side, "wall velocity must be finite".into()))
+                    }
+                    VelocityBc::Inflow(_) => any_inflow = true,
+                    _ => {}
+                }
+            }
+        }
+        if any_inflow && self.outflow_faces().next().is_none() {
+            let (axis, side) = Axis::ALL
+                .into_iter()
+                .flat_map(|a| Side::BOTH.map(|s| (a, s)))
+                .find(|&(a, s)| matches!(self.face(a, s), VelocityBc::Inflow(_)))
+                .unwrap();
+            return Err(err(
+                axis,
+                side,
+                "an inflow needs a convective outflow on some other face to carry its flux out".into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Boundary condition of the pressure (correction) along `axis`, cell-centred.
+    pub fn pressure_line(&self, axis: Axis) -> LineBc {
+        if self.is_periodic(axis) {
+            LineBc::periodic(LineLocation::Cell)
+        } else {
+            LineBc::new(LineLocation::Cell, End::Neumann, End::Neumann)
+        }
+    }
+
+    /// Boundary condition of velocity component `component` along `axis` for the
+    /// implicit (Helmholtz) solve of its increment.
+    pub fn velocity_line(&self, component: Axis, axis: Axis) -> LineBc {
+        if self.is_periodic(axis) {
+            let loc = if component == axis { LineLocation::Face } else { LineLocation::Cell };
+            return LineBc::periodic(loc);
+        }
+        if component == axis {
+            // The boundary values are known at the faces: unknowns are the interior faces.
+            return LineBc::new(LineLocation::Face, End::Dirichlet, End::Dirichlet);
+        }
+        let end = |side| match self.face(axis, side) {
+            VelocityBc::Wall { .. } | VelocityBc::Inflow(_) => End::Dirichlet,
+            _ => End::Neumann,
+        };
+        LineBc::new(LineLocation::Cell, end(Side::Low), end(Side::High))
+    }
+
+    /// Largest speed (m/s) the boundaries impose (moving walls, inflow), sampled at the
+    /// boundary faces: a velocity scale for the time step before the flow has one.
+    pub fn boundary_speed(&self, grid: &Grid) -> f64 {
+        let mut speed: f64 = 0.0;
+        for axis in Axis::ALL {
+            for side in Side::BOTH {
+                match self.face(axis, side) {
+                    VelocityBc::Wall { velocity } => {
+                        speed = speed.max(velocity.iter().map(|v| v.abs()).sum())
+                    }
+                    VelocityBc::Inflow(profile) => {
+                        for x in face_points(grid, axis, side) {
+                            speed = speed.max(profile.velocity(x).iter().map(|v| v.abs()).sum());
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        speed
+    }
+
+    /// Update ghost values (and boundary values of the normal component) of velocity
+    /// component `component`.
+    pub fn fill_velocity_ghosts(&self, grid: &Grid, component: Axis, field: &mut Field) {
+        let location = Location::Face(component);
+        for axis in Axis::ALL {
+            if self.is_periodic(axis) {
+                fill_periodic(field, axis);
+                continue;
+            }
+            for side in Side::BOTH {
+                let c = component.index();
+                let bc = self.face(axis, side);
+                let zero = |_: [f64; 3]| 0.0;
+                let wall_value;
+                let inflow_normal;
+                let inflow_tangential;
+                if axis == component {
+                    let rule = match bc {
+                        VelocityBc::Wall { .. } | VelocityBc::FreeSlip => Normal::Value(&zero),
+                        VelocityBc::Inflow(p) => {
+                            inflow_normal = move |x: [f64; 3]| p.velocity(x)[c];
+                            Normal::Value(&inflow_normal)
+                        }
+                        VelocityBc::ConvectiveOutflow => Normal::Keep,
+                        VelocityBc::Periodic => unreachable!("validated"),
+                    };
+                    fill_normal(grid, field, location, axis, side, &rule);
+                } else {
+                    let rule = match bc {
+                        VelocityBc::Wall { velocity } => {
+                            let v = velocity[c];
+                            wall_value = move |_: [f64; 3]| v;
+                            Tangential::Dirichlet(&wall_value)
+                        }
+                        VelocityBc::Inflow(p) => {
+                            inflow_tangential = move |x: [f64; 3]| p.velocity(x)[c];
+                            Tangential::Dirichlet(&inflow_tangential)
+                        }
+                        VelocityBc::FreeSlip | VelocityBc::ConvectiveOutflow => Tangential::Neumann,
+                        VelocityBc::Periodic => unreachable!("validated"),
+                    };
+                    fill_tangential(grid, field, location, axis, side, &rule);
+                }
+            }
+        }
+    }
+
+    /// Update ghosts of a cell-centred scalar with homogeneous Neumann on every
+    /// non-periodic face (pressure, pressure correction).
+    pub fn fill_scalar_ghosts(&self, grid: &Grid, field: &mut Field) {
+        for axis in Axis::ALL {
+            if self.is_periodic(axis) {
+                fill_periodic(field, axis);
+            } else {
+                for side in Side::BOTH {
+                    fill_tangential(grid, field, Location::Centre, axis, side, &Tangential::Neumann);
+                }
+            }
+        }
+    }
+}
+
+/// Positions of the face centres of the boundary face `(axis, side)`.
+pub fn face_points(grid: &Grid, axis: Axis, side: Side) -> impl Iterator<Item = [f64; 3]> + '_ {
+    let a = axis.index();
+    let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+    let coord = grid.origin[a] + if side == Side::Low { 0.0 } else { grid.lengths()[a] };
+    (0..grid.n[c]).flat_map(move |q| {
+        (0..grid.n[b]).map(move |p| {
+            let mut x = [0.0; 3];
+            x[a] = coord;
+            x[b] = grid.origin[b] + (p as f64 + 0.5) * grid.h;
+            x[c] = grid.origin[c] + (q as f64 + 0.5) * grid.h;
+            x
+        })
+    })
+}
+
+/// Every line along `axis` through the full (ghosted) extent of the other two axes:
+/// `(offset of index 0 along the axis, stride along the axis, index with the axis entry 0)`.
+/// It copies the field's shape, so the caller may hold the data mutably while iterating.
+fn lines(field: &Field, axis: Axis) -> impl Iterator<Item = (isize, isize, [isize; 3])> {
+    let a = axis.index();
+    let g = field.ghost() as isize;
+    let n = field.n().map(|v| v as isize);
+    let s = field.stride().map(|v| v as isize);
+    let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+    (-g..n[c] + g).flat_map(move |q| {
+        (-g..n[b] + g).map(move |p| {
+            let mut idx = [0isize; 3];
+            idx[b] = p;
+            idx[c] = q;
+            let base = (idx[0] + g) * s[0] + (idx[1] + g) * s[1] + (idx[2] + g) * s[2];
+            (base, s[a], idx)
+        })
+    })
+}
+
+fn fill_periodic(field: &mut Field, axis: Axis) {
+    let n = field.n()[axis.index()] as isize;
+    let g = field.ghost() as isize;
+    let data_lines = lines(field, axis);
+    let data = field.data_mut();
+    for (base, stride, _) in data_lines {
+        for m in 1..=g {
+            data[(base - m * stride) as usize] = data[(base + (n - m).rem_euclid(n) * stride) as usize];
+            data[(base + (n - 1 + m) * stride) as usize] = data[(base + (m - 1).rem_euclid(n) * stride) as usize];
+        }
+    }
+}
+
+fn fill_tangential(grid: &Grid, field: &mut Field, location: Location, axis: Axis, side: Side, rule: &Tangential) {
+    let n = field.n()[axis.index()] as isize;
+    let g = field.ghost() as isize;
+    let a = axis.index();
+    for (base, stride, mut idx) in lines(field, axis) {
+        let wall = match rule {
+            Tangential::Dirichlet(value) => {
+                // Boundary face position of this line.
+                idx[a] = if side == Side::Low { 0 } else { n - 1 };
+                let mut x = grid.position(location, idx[0], idx[1], idx[2]);
+                x[a] = grid.origin[a] + if side == Side::Low { 0.0 } else { n as f64 * grid.h };
+                Some(value(x))
+            }
+            Tangential::Neumann => None,
+        };
+        let data = field.data_mut();
+        for m in 1..=g {
+            let (ghost, mirror) = match side {
+                Side::Low => (-m, m - 1),
+                Side::High => (n - 1 + m, n - m),
+            };
+            let inner = data[(base + mirror * stride) as usize];
+            data[(base + ghost * stride) as usize] = match wall {
+                Some(w) => 2.0 * w - inner,
+                None => inner,
+            };
+        }
+    }
+}
+
+fn fill_normal(grid: &Grid, field: &mut Field, location: Location, axis: Axis, side: Side, rule: &Normal) {
+    let n = field.n()[axis.index()] as isize;
+    let g = field.ghost() as isize;
+    let boundary = if side == Side::Low { -1 } else { n - 1 };
+    for (base, stride, mut idx) in lines(field, axis) {
+        idx[axis.index()] = boundary;
+        if let Normal::Value(value) = rule {
+            let x = grid.position(location, idx[0], idx[1], idx[2]);
+            field.data_mut()[(base + boundary * stride) as usize] = value(x);
+        }
+        let data = field.data_mut();
+        let ub = data[(base + boundary * stride) as usize];
+        let layers = if side == Side::Low { g - 1 } else { g };
+        for m in 1..=layers {
+            let (ghost, mirror) = match side {
+                Side::Low => (-1 - m, -1 + m),
+                Side::High => (n - 1 + m, n - 1 - m),
+            };
+            data[(base + ghost * stride) as usize] = 2.0 * ub - data[(base + mirror * stride) as usize];
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! The crate's typed error. Every variant names the offending parameter (or field)
+//! and, where one exists, the allowed range, so a bad input never ends as a panic in
+//! a kernel.
+
+use crate::grid::{Axis, Side};
+
+/// Errors from building or advancing a flow.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A scalar parameter outside its allowed range (negative viscosity, zero cells, …).
+    #[error("invalid parameter `{name}` = {value}: allowed {allowed}")]
+    InvalidParameter {
+        name: &'static str,
+        value: String,
+        allowed: String,
+    },
+    /// The three directions do not share one grid spacing (the IBM kernels need it).
+    #[error(
+        "unequal grid spacing: h = ({hx}, {hy}, {hz}) m; the grid must be uniform with the same \
+         spacing in x, y and z (choose L_i / n_i equal)"
+    )]
+    UnequalSpacing { hx: f64, hy: f64, hz: f64 },
+    /// An inconsistent or unsupported boundary condition.
+    #[error("boundary condition on the {side:?} {axis:?} face: {reason}")]
+    BoundaryCondition {
+        axis: Axis,
+        side: Side,
+        reason: String,
+    },
+    /// A time step that the explicit parts of the scheme cannot run stably.
+    #[error(
+        "time step dt = {dt:.3e} s at step {step} exceeds the {limit_name} stability limit \
+         {limit:.3e} s ({detail})"
+    )]
+    UnstableTimeStep {
+        step: u64,
+        dt: f64,
+        limit: f64,
+        limit_name: &'static str,
+        detail: String,
+    },
+    /// NaN or Inf found in a field: the run is stopped where it happened.
+    #[error(
+        "non-finite value ({value}) in field `{field}` at step {step}, cell index ({}, {}, {}), \
+         position ({:.4e}, {:.4e}, {:.4e}) m",
+        index[0], index[1], index[2], position[0], position[1], position[2]
+    )]
+    NonFinite {
+        field: &'static str,
+        step: u64,
+        index: [usize; 3],
+        position: [f64; 3],
+        value: f64,
+    },
+    /// Errors of the pressure / Helmholtz solvers.
+    #[error(transparent)]
+    Poisson(#[from] crate::poisson::PoissonError),
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+/// Shorthand used by the parameter checks.
+pub(crate) fn invalid(name: &'static str, value: impl ToString, allowed: impl ToString) -> Error {
+    Error::InvalidParameter {
+        name,
+        value: value.to_string(),
+        allowed: allowed.to_string(),
+    }
+}

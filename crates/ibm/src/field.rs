@@ -1,0 +1,164 @@
+//! Scalar fields on the grid, stored as one `Vec<f64>` with ghost layers, x fastest.
+
+use crate::grid::Grid;
+use rayon::prelude::*;
+
+/// A scalar field of `(n0 + 2g) × (n1 + 2g) × (n2 + 2g)` values, `g` ghost layers.
+/// Indices are signed: `-g ..= n + g - 1`, interior `0 .. n`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Field {
+    data: Vec<f64>,
+    n: [usize; 3],
+    ghost: usize,
+    /// Stride of j and of k in `data`.
+    stride: [usize; 3],
+}
+
+impl Field {
+    pub fn zeros(grid: &Grid) -> Self {
+        let g = grid.ghost;
+        let ext = grid.n.map(|n| n + 2 * g);
+        Field {
+            data: vec![0.0; ext[0] * ext[1] * ext[2]],
+            n: grid.n,
+            ghost: g,
+            stride: [1, ext[0], ext[0] * ext[1]],
+        }
+    }
+
+    /// Interior size.
+    pub fn n(&self) -> [usize; 3] {
+        self.n
+    }
+    pub fn ghost(&self) -> usize {
+        self.ghost
+    }
+    /// Strides of (i, j, k) in [`Field::data`].
+    pub fn stride(&self) -> [usize; 3] {
+        self.stride
+    }
+
+    /// Offset of `(i, j, k)` in [`Field::data`].
+    #[inline(always)]
+    pub fn idx(&self, i: isize, j: isize, k: isize) -> usize {
+        let g = self.ghost as isize;
+        debug_assert!(i >= -g && i < self.n[0] as isize + g, "i = {i} out of range");
+        debug_assert!(j >= -g && j < self.n[1] as isize + g, "j = {j} out of range");
+        debug_assert!(k >= -g && k < self.n[2] as isize + g, "k = {k} out of range");
+        ((i + g) + (j + g) * self.stride[1] as isize + (k + g) * self.stride[2] as isize) as usize
+    }
+
+    #[inline(always)]
+    pub fn at(&self, i: isize, j: isize, k: isize) -> f64 {
+        self.data[self.idx(i, j, k)]
+    }
+
+    #[inline(always)]
+    pub fn set(&mut self, i: isize, j: isize, k: isize, value: f64) {
+        let o = self.idx(i, j, k);
+        self.data[o] = value;
+    }
+
+    pub fn data(&self) -> &[f64] {
+        &self.data
+    }
+    pub fn data_mut(&mut self) -> &mut [f64] {
+        &mut self.data
+    }
+
+    /// Parallel iterator over the interior k-planes: `(k, plane)`, where `plane` is the
+    /// whole (ghosted) x-y slab of that k, indexed by `(i + g) + (j + g) * stride[1]`.
+    pub fn interior_planes_mut(
+        &mut self,
+    ) -> impl IndexedParallelIterator<Item = (usize, &mut [f64])> + '_ {
+        let sz = self.stride[2];
+        let g = self.ghost;
+        let nz = self.n[2];
+        self.data[g * sz..(g + nz) * sz].par_chunks_mut(sz).enumerate()
+    }
+
+    /// Offset inside a plane of `(i, j)`.
+    #[inline(always)]
+    pub fn plane_idx(&self, i: isize, j: isize) -> usize {
+        let g = self.ghost as isize;
+        ((i + g) + (j + g) * self.stride[1] as isize) as usize
+    }
+
+    /// Copy the interior block `[0, m0) × [0, m1) × [0, m2)` into a dense array (x fastest).
+    pub fn copy_block_to(&self, m: [usize; 3], dense: &mut [f64]) {
+        assert_eq!(dense.len(), m[0] * m[1] * m[2]);
+        dense
+            .par_chunks_mut(m[0] * m[1])
+            .enumerate()
+            .for_each(|(k, plane)| {
+                for j in 0..m[1] {
+                    let src = self.idx(0, j as isize, k as isize);
+                    plane[j * m[0]..(j + 1) * m[0]].copy_from_slice(&self.data[src..src + m[0]]);
+                }
+            });
+    }
+
+    /// Fill every value (ghosts included) with `value`.
+    pub fn fill(&mut self, value: f64) {
+        self.data.fill(value);
+    }
+
+    /// Set interior values from a function of the index.
+    pub fn set_interior(&mut self, f: impl Fn(isize, isize, isize) -> f64 + Sync) {
+        let n = self.n;
+        let (sy, g) = (self.stride[1], self.ghost);
+        self.interior_planes_mut().for_each(|(k, plane)| {
+            for j in 0..n[1] {
+                for i in 0..n[0] {
+                    plane[(i + g) + (j + g) * sy] = f(i as isize, j as isize, k as isize);
+                }
+            }
+        });
+    }
+
+    /// Apply `f(value, (i, j, k))` over the interior and reduce with `reduce`.
+    pub fn reduce_interior<T: Send + Sync + Copy>(
+        &self,
+        identity: T,
+        map: impl Fn(f64, [usize; 3]) -> T + Sync,
+        reduce: impl Fn(T, T) -> T + Sync + Send,
+    ) -> T {
+        let n = self.n;
+        (0..n[2])
+            .into_par_iter()
+            .map(|k| {
+                let mut acc = identity;
+                for j in 0..n[1] {
+                    let row = self.idx(0, j as isize, k as isize);
+                    for (i, &v) in self.data[row..row + n[0]].iter().enumerate() {
+                        acc = reduce(acc, map(v, [i, j, k]));
+                    }
+                }
+                acc
+            })
+            .reduce(|| identity, &reduce)
+    }
+
+    /// Largest |value| over the interior.
+    pub fn max_abs(&self) -> f64 {
+        self.reduce_interior(0.0, |v, _| v.abs(), f64::max)
+    }
+
+    /// Sum over the interior.
+    pub fn sum(&self) -> f64 {
+        self.reduce_interior(0.0, |v, _| v, |a, b| a + b)
+    }
+
+    /// The first non-finite interior value, if any: `(index, value)`.
+    pub fn first_non_finite(&self) -> Option<([usize; 3], f64)> {
+        self.reduce_interior(
+            None,
+            |v, idx| (!v.is_finite()).then_some((idx, v)),
+            |a: Option<([usize; 3], f64)>, b| match (a, b) {
+                (Some(x), Some(y)) => Some(if (x.0[2], x.0[1], x.0[0]) <= (y.0[2], y.0[1], y.0[0]) { x } else { y }),
+                (x, None) => x,
+                (None, y) => y,
+            },
+        )
+    }
+}

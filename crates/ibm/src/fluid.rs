@@ -1,0 +1,688 @@
+//! The incompressible Navier–Stokes solver: low-storage RK3 fractional step on the MAC
+//! grid (Rai & Moin 1991; as in CaNS, Costa 2018).
+//!
+//! One stage k (γ, ζ, α from [`RK3`], stage step 2α_kΔt):
+//!
+//! 1. predictor: `u* = uⁿ + Δt(γ H(uⁿ) + ζ H(uⁿ⁻¹)) + 2αΔt (f − ∇p)/ρ [+ 2αΔt ν∇²uⁿ]`,
+//!    H = −∇·(uu) (+ ν∇²u with explicit diffusion);
+//! 2. boundary values: convective outflow advanced and flux-corrected, ghosts filled;
+//! 3. Crank–Nicolson only: `(1 − αΔtν∇²) δu = u* − uⁿ`, `u* = uⁿ + δu`;
+//! 4. pressure correction: `∇²φ = ρ ∇·u* / (2αΔt)`;
+//! 5. projection: `u = u* − (2αΔt/ρ) ∇φ`;
+//! 6. pressure: `p += φ` (`− αΔtν∇²φ` with Crank–Nicolson, Brown, Cortez & Minion 2001);
+//! 7. mean-flow control, ghosts.
+
+use crate::bc::{face_points, BoundaryConditions, VelocityBc};
+use crate::diagnostics;
+use crate::error::{invalid, Error, Result};
+use crate::field::Field;
+use crate::forcing::{MeanFlowControl, MeanFlowState};
+use crate::grid::{Axis, Grid, Location, Side};
+use crate::ops::{self, ExplicitTerms, PredictorConstants, PredictorWeights};
+use crate::poisson::{self, Operator, PoissonBackend, PoissonSolver, Problem, SpectralSolver};
+use rayon::prelude::*;
+
+/// One stage of the low-storage RK3 scheme.
+#[derive(Clone, Copy, Debug)]
+pub struct RkStage {
+    pub gamma: f64,
+    pub zeta: f64,
+    /// γ + ζ = 2α.
+    pub alpha: f64,
+}
+
+/// (γ, ζ, α) of Wray's / Rai & Moin's low-storage RK3.
+pub const RK3: [RkStage; 3] = [
+    RkStage { gamma: 8.0 / 15.0, zeta: 0.0, alpha: 4.0 / 15.0 },
+    RkStage { gamma: 5.0 / 12.0, zeta: -17.0 / 60.0, alpha: 1.0 / 15.0 },
+    RkStage { gamma: 3.0 / 4.0, zeta: -5.0 / 12.0, alpha: 1.0 / 6.0 },
+];
+
+/// Imaginary-axis stability bound of RK3 (central advection): CFL = Δt Σ|u_i|/h ≤ √3.
+pub const CFL_LIMIT: f64 = 1.732_050_807_568_877_2;
+/// Negative-real-axis stability bound of RK3 (|z| ≤ 2.5127); with the 7-point
+/// Laplacian the Fourier number ν Δt / h² must stay below 2.5127 / (4 d).
+pub const RK3_REAL_AXIS_LIMIT: f64 = 2.5127;
+
+/// How viscous diffusion is advanced.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Diffusion {
+    /// Inside the RK3 right-hand side: limited by the Fourier number.
+    #[default]
+    Explicit,
+    /// Crank–Nicolson per stage via spectral Helmholtz solves: no viscous limit.
+    CrankNicolson,
+}
+
+/// How Δt is chosen.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TimeStepControl {
+    /// Δt = min(cfl / (Σ|u_i|/h), fourier h²/ν [explicit diffusion only], max_dt).
+    Adaptive { cfl: f64, fourier: f64, max_dt: f64 },
+    /// A fixed Δt (s), refused if it violates a stability limit.
+    Fixed(f64),
+}
+
+impl Default for TimeStepControl {
+    fn default() -> Self {
+        TimeStepControl::Adaptive { cfl: 0.8, fourier: 0.15, max_dt: f64::INFINITY }
+    }
+}
+
+/// Physical and numerical parameters of a flow. SI units.
+#[derive(Clone, Debug)]
+pub struct FluidParams {
+    /// ρ (kg/m³).
+    pub density: f64,
+    /// Dynamic viscosity μ (Pa s).
+    pub viscosity: f64,
+    /// Advection on (Navier–Stokes) or off (unsteady Stokes).
+    pub advection: bool,
+    pub diffusion: Diffusion,
+    pub time_step: TimeStepControl,
+    /// Uniform body force per unit volume (N/m³).
+    pub body_force: [f64; 3],
+    /// Hold the bulk velocity along a periodic axis (reports the mean pressure gradient).
+    pub mean_flow: Option<MeanFlowControl>,
+    pub poisson: PoissonBackend,
+}
+
+impl Default for FluidParams {
+    fn default() -> Self {
+        FluidParams {
+            density: 1.0,
+            viscosity: 1e-2,
+            advection: true,
+            diffusion: Diffusion::Explicit,
+            time_step: TimeStepControl::default(),
+            body_force: [0.0; 3],
+            mean_flow: None,
+            poisson: PoissonBackend::Spectral,
+        }
+    }
+}
+
+impl FluidParams {
+    /// Kinematic viscosity ν = μ/ρ (m²/s).
+    pub fn kinematic_viscosity(&self) -> f64 {
+        self.viscosity / self.density
+    }
+
+    fn validate(&self, grid: &Grid) -> Result<()> {
+        if !(self.density.is_finite() && self.density > 0.0) {
+            return Err(invalid("density", self.density, "ρ > 0 kg/m³, finite"));
+        }
+        if !(self.viscosity.is_finite() && self.viscosity > 0.0) {
+            return Err(invalid("viscosity", self.viscosity, "μ > 0 Pa·s, finite"));
+        }
+        if self.body_force.iter().any(|f| !f.is_finite()) {
+            return Err(invalid("body_force", format!("{:?}", self.body_force), "finite N/m³"));
+        }
+        let fourier_limit = fourier_limit(grid);
+        match self.time_step {
+            TimeStepControl::Adaptive { cfl, fourier, max_dt } => {
+                if !(cfl > 0.0 && cfl <= CFL_LIMIT) {
+                    return Err(invalid("cfl", cfl, format!("0 < CFL ≤ √3 = {CFL_LIMIT:.4} (RK3 stability)")));
+                }
+                if self.diffusion == Diffusion::Explicit && !(fourier > 0.0 && fourier <= fourier_limit) {
+                    return Err(invalid(
+                        "fourier",
+                        fourier,
+                        format!("0 < νΔt/h² ≤ {fourier_limit:.4} for explicit diffusion in {} dimensions", grid.active_dimensions()),
+                    ));
+                }
+                if !(max_dt > 0.0) {
+                    return Err(invalid("max_dt", max_dt, "> 0 s (may be infinite)"));
+                }
+            }
+            TimeStepControl::Fixed(dt) => {
+                if !(dt.is_finite() && dt > 0.0) {
+                    return Err(invalid("dt", dt, "a finite Δt > 0 s"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Largest stable explicit Fourier number νΔt/h² on this grid.
+pub fn fourier_limit(grid: &Grid) -> f64 {
+    RK3_REAL_AXIS_LIMIT / (4.0 * grid.active_dimensions() as f64)
+}
+
+/// What one time step did.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StepInfo {
+    pub step: u64,
+    /// Time after the step (s).
+    pub time: f64,
+    pub dt: f64,
+    /// Δt Σ|u_i|/h at the start of the step.
+    pub cfl: f64,
+    /// νΔt/h².
+    pub fourier: f64,
+    /// Largest |mean| removed from a pressure right-hand side (round-off when fluxes balance).
+    pub poisson_rhs_mean: f64,
+    /// Mean pressure gradient along the controlled axis (Pa/m), when controlled.
+    pub mean_pressure_gradient: Option<f64>,
+}
+
+/// Per-stage work arrays, allocated once.
+struct Work {
+    velocity_star: [Field; 3],
+    rhs_old: [Field; 3],
+    phi: Field,
+    poisson_rhs: Vec<f64>,
+    helmholtz: Option<[(SpectralSolver, Vec<f64>); 3]>,
+}
+
+/// An incompressible flow on a staggered grid.
+pub struct Fluid {
+    grid: Grid,
+    bcs: BoundaryConditions,
+    params: FluidParams,
+    velocity: [Field; 3],
+    pressure: Field,
+    work: Work,
+    pressure_solver: Box<dyn PoissonSolver>,
+    mean_flow: MeanFlowState,
+    /// Net outward volume flux through the inflow faces (m³/s, negative for inflow).
+    inflow_flux: f64,
+    boundary_speed: f64,
+    components: usize,
+    time: f64,
+    steps: u64,
+}
+
+impl Fluid {
+    /// A flow at rest.
+    pub fn new(grid: Grid, bcs: BoundaryConditions, params: FluidParams) -> Result<Self> {
+        params.validate(&grid)?;
+        bcs.validate(&grid)?;
+        if let Some(mf) = &params.mean_flow {
+            mf.validate(bcs.is_periodic(mf.axis))?;
+        }
+        let lines = Axis::ALL.map(|a| bcs.pressure_line(a));
+        let problem = Problem::new(grid.n, lines, grid.h)?;
+        let pressure_solver = poisson::build_solver(params.poisson, problem, Operator::POISSON)?;
+        let helmholtz = match params.diffusion {
+            Diffusion::Explicit => None,
+            Diffusion::CrankNicolson => {
+                let mut solvers = Vec::new();
+                for c in Axis::ALL {
+                    let lines = Axis::ALL.map(|a| bcs.velocity_line(c, a));
+                    let problem = Problem::new(grid.n, lines, grid.h)?;
+                    let len = problem.len();
+                    solvers.push((SpectralSolver::new(problem, Operator::helmholtz(1.0))?, vec![0.0; len]));
+                }
+                Some(solvers.try_into().map_err(|_| ()).expect("three components"))
+            }
+        };
+        let zeros = || [0, 1, 2].map(|_| Field::zeros(&grid));
+        let work = Work {
+            velocity_star: zeros(),
+            rhs_old: zeros(),
+            phi: Field::zeros(&grid),
+            poisson_rhs: vec![0.0; grid.cells()],
+            helmholtz,
+        };
+        let inflow_flux = inflow_flux(&grid, &bcs);
+        let boundary_speed = bcs.boundary_speed(&grid);
+        let components = if grid.is_two_dimensional() { 2 } else { 3 };
+        let mut fluid = Fluid {
+            velocity: zeros(),
+            pressure: Field::zeros(&grid),
+            grid,
+            bcs,
+            params,
+            work,
+            pressure_solver,
+            mean_flow: MeanFlowState::default(),
+            inflow_flux,
+            boundary_speed,
+            components,
+            time: 0.0,
+            steps: 0,
+        };
+        fluid.fill_ghosts();
+        Ok(fluid)
+    }
+
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+    pub fn params(&self) -> &FluidParams {
+        &self.params
+    }
+    pub fn boundary_conditions(&self) -> &BoundaryConditions {
+        &self.bcs
+    }
+    /// Velocity components (m/s); component c lives on the faces normal to axis c.
+    pub fn velocity(&self) -> &[Field; 3] {
+        &self.velocity
+    }
+    /// Pressure (Pa) at cell centres, defined up to a constant where no face fixes it.
+    pub fn pressure(&self) -> &Field {
+        &self.pressure
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    /// The mean pressure gradient along the controlled axis (Pa/m), if any.
+    pub fn mean_pressure_gradient(&self) -> Option<f64> {
+        self.params.mean_flow.map(|_| -self.mean_flow.driving_force)
+    }
+
+    /// Set the velocity from a function of (component, position in m), then apply the
+    /// boundary conditions.
+    pub fn set_velocity(&mut self, f: impl Fn(Axis, [f64; 3]) -> f64 + Sync) {
+        for c in Axis::ALL {
+            let grid = &self.grid;
+            self.velocity[c.index()].set_interior(|i, j, k| f(c, grid.position(Location::Face(c), i, j, k)));
+        }
+        if self.components == 2 {
+            self.velocity[2].fill(0.0);
+        }
+        self.fill_ghosts();
+    }
+
+    /// Set the pressure (Pa) from a function of the cell-centre position.
+    pub fn set_pressure(&mut self, f: impl Fn([f64; 3]) -> f64 + Sync) {
+        let grid = &self.grid;
+        self.pressure.set_interior(|i, j, k| f(grid.position(Location::Centre, i, j, k)));
+        self.bcs.fill_scalar_ghosts(&self.grid, &mut self.pressure);
+    }
+
+    /// Advance one full RK3 step.
+    pub fn step(&mut self) -> Result<StepInfo> {
+        let (dt, cfl) = self.choose_time_step()?;
+        let mut rhs_mean: f64 = 0.0;
+        for rk in &RK3 {
+            rhs_mean = rhs_mean.max(self.substep(rk, dt)?.abs());
+        }
+        self.time += dt;
+        self.steps += 1;
+        Ok(StepInfo {
+            step: self.steps,
+            time: self.time,
+            dt,
+            cfl,
+            fourier: self.params.kinematic_viscosity() * dt / (self.grid.h * self.grid.h),
+            poisson_rhs_mean: rhs_mean,
+            mean_pressure_gradient: self.mean_pressure_gradient(),
+        })
+    }
+
+    /// Advance until `time` (s), shortening the last step to land on it.
+    pub fn advance_to(&mut self, time: f64) -> Result<StepInfo> {
+        let mut info = StepInfo::default();
+        let saved = self.params.time_step;
+        while self.time < time * (1.0 - 1e-14) {
+            let (dt, _) = self.choose_time_step()?;
+            if self.time + dt > time {
+                self.params.time_step = TimeStepControl::Fixed(time - self.time);
+            }
+            let r = self.step();
+            self.params.time_step = saved;
+            info = r?;
+        }
+        Ok(info)
+    }
+
+    /// One RK3 stage; returns the mean removed from the pressure right-hand side.
+    fn substep(&mut self, rk: &RkStage, dt: f64) -> Result<f64> {
+        let stage_dt = 2.0 * rk.alpha * dt;
+        self.predict_velocity(rk, dt);
+        self.advance_outflow(stage_dt);
+        self.fill_star_ghosts();
+        if self.params.diffusion == Diffusion::CrankNicolson {
+            self.solve_viscous_implicitly(rk.alpha * dt)?;
+            self.fill_star_ghosts();
+        }
+        let rhs_mean = self.solve_pressure_correction(stage_dt)?;
+        self.project_velocity(stage_dt);
+        self.update_pressure(rk.alpha * dt);
+        self.hold_mean_flow(stage_dt);
+        self.fill_ghosts();
+        Ok(rhs_mean)
+    }
+
+    fn predict_velocity(&mut self, rk: &RkStage, dt: f64) {
+        let explicit = self.params.diffusion == Diffusion::Explicit;
+        let mut body_force = self.params.body_force;
+        if let Some(mf) = &self.params.mean_flow {
+            body_force[mf.axis.index()] += self.mean_flow.driving_force;
+        }
+        ops::predict(
+            &self.velocity,
+            &self.pressure,
+            &mut self.work.rhs_old,
+            &mut self.work.velocity_star,
+            PredictorConstants {
+                nu: self.params.kinematic_viscosity(),
+                rho: self.params.density,
+                body_force,
+                h: self.grid.h,
+                components: self.components,
+            },
+            PredictorWeights {
+                gamma_dt: rk.gamma * dt,
+                zeta_dt: rk.zeta * dt,
+                stage_dt: 2.0 * rk.alpha * dt,
+                laplacian_dt: if explicit { 0.0 } else { 2.0 * rk.alpha * dt },
+            },
+            ExplicitTerms { advection: self.params.advection, diffusion: explicit },
+        );
+    }
+
+    /// Convective outflow `∂u_n/∂t + U_c ∂u_n/∂n = 0` (U_c the mean outflow speed of the
+    /// face), then a uniform correction of the outflow faces so that the net boundary
+    /// flux vanishes: the all-Neumann pressure problem is then solvable exactly.
+    fn advance_outflow(&mut self, stage_dt: f64) {
+        let outflow: Vec<(Axis, Side)> = self.bcs.outflow_faces().collect();
+        if outflow.is_empty() {
+            return;
+        }
+        let h = self.grid.h;
+        let mut net_flux = self.inflow_flux;
+        let mut area = 0.0;
+        for &(axis, side) in &outflow {
+            let c = axis.index();
+            let (now, star) = (&self.velocity[c], &mut self.work.velocity_star[c]);
+            let (boundary, inner, sign) = outflow_indices(&self.grid, axis, side);
+            let points = face_indices(&self.grid, axis);
+            let mean_out: f64 = points
+                .clone()
+                .map(|idx| sign * now.at(at(idx, c, boundary)[0], at(idx, c, boundary)[1], at(idx, c, boundary)[2]))
+                .sum::<f64>()
+                / points.clone().count() as f64;
+            let speed = mean_out.max(0.0);
+            for idx in points {
+                let b = at(idx, c, boundary);
+                let i = at(idx, c, inner);
+                let ub = now.at(b[0], b[1], b[2]);
+                let ui = now.at(i[0], i[1], i[2]);
+                let new = ub - stage_dt * speed * (ub - ui) / h;
+                star.set(b[0], b[1], b[2], new);
+                net_flux += sign * new * h * h;
+                area += h * h;
+            }
+        }
+        let correction = -net_flux / area;
+        for &(axis, side) in &outflow {
+            let c = axis.index();
+            let star = &mut self.work.velocity_star[c];
+            let (boundary, _, sign) = outflow_indices(&self.grid, axis, side);
+            for idx in face_indices(&self.grid, axis) {
+                let b = at(idx, c, boundary);
+                let o = star.idx(b[0], b[1], b[2]);
+                star.data_mut()[o] += sign * correction;
+            }
+        }
+    }
+
+    /// Crank–Nicolson: `(1 − aν... ) δu = u* − uⁿ` with `a = αΔtν`, per component.
+    fn solve_viscous_implicitly(&mut self, alpha_dt: f64) -> Result<()> {
+        let a = alpha_dt * self.params.kinematic_viscosity();
+        let h2 = self.grid.h * self.grid.h;
+        let solvers = self.work.helmholtz.as_mut().expect("allocated for Crank–Nicolson");
+        for (c, (solver, rhs)) in solvers.iter_mut().enumerate().take(self.components) {
+            let shape = solver.problem().shape;
+            let star = &mut self.work.velocity_star[c];
+            let now = &self.velocity[c];
+            gather_difference(star, now, shape, rhs);
+            // Known boundary increments of the normal component (outflow) enter the RHS.
+            if !self.bcs.is_periodic(Axis::ALL[c]) {
+                add_boundary_increment(star, now, c, shape, a / h2, rhs);
+            }
+            solver.set_operator(Operator::helmholtz(a))?;
+            solver.solve(rhs)?;
+            scatter_sum(now, rhs, shape, star);
+        }
+        Ok(())
+    }
+
+    fn solve_pressure_correction(&mut self, stage_dt: f64) -> Result<f64> {
+        let rho = self.params.density;
+        ops::divergence(&self.work.velocity_star, self.grid.h, rho / stage_dt, &mut self.work.poisson_rhs);
+        let info = self.pressure_solver.solve(&mut self.work.poisson_rhs)?;
+        scatter_sum_from_zero(&self.work.poisson_rhs, &mut self.work.phi);
+        self.bcs.fill_scalar_ghosts(&self.grid, &mut self.work.phi);
+        Ok(info.rhs_mean * stage_dt / rho)
+    }
+
+    fn project_velocity(&mut self, stage_dt: f64) {
+        ops::project(
+            &self.work.velocity_star,
+            &self.work.phi,
+            self.grid.h,
+            stage_dt / self.params.density,
+            &mut self.velocity,
+            self.components,
+        );
+    }
+
+    fn update_pressure(&mut self, alpha_dt: f64) {
+        let coef = match self.params.diffusion {
+            Diffusion::Explicit => 0.0,
+            Diffusion::CrankNicolson => alpha_dt * self.params.kinematic_viscosity(),
+        };
+        ops::update_pressure(&mut self.pressure, &self.work.phi, self.grid.h, coef);
+    }
+
+    fn hold_mean_flow(&mut self, stage_dt: f64) {
+        if let Some(mf) = self.params.mean_flow {
+            mf.apply(&mut self.mean_flow, &mut self.velocity[mf.axis.index()], self.params.density, stage_dt);
+        }
+    }
+
+    fn fill_star_ghosts(&mut self) {
+        for c in Axis::ALL.into_iter().take(self.components) {
+            self.bcs.fill_velocity_ghosts(&self.grid, c, &mut self.work.velocity_star[c.index()]);
+        }
+    }
+
+    fn fill_ghosts(&mut self) {
+        for c in Axis::ALL.into_iter().take(self.components) {
+            self.bcs.fill_velocity_ghosts(&self.grid, c, &mut self.velocity[c.index()]);
+        }
+        self.bcs.fill_scalar_ghosts(&self.grid, &mut self.pressure);
+    }
+
+    /// Δt for the next step and its CFL number; stops on NaN/Inf or an unstable fixed Δt.
+    fn choose_time_step(&self) -> Result<(f64, f64)> {
+        self.check_finite()?;
+        let h = self.grid.h;
+        let nu = self.params.kinematic_viscosity();
+        let rate = if self.params.advection {
+            diagnostics::convective_rate(&self.velocity, &self.grid).max(self.boundary_speed / h)
+        } else {
+            0.0
+        };
+        let explicit = self.params.diffusion == Diffusion::Explicit;
+        let fourier_max = fourier_limit(&self.grid);
+        let dt = match self.params.time_step {
+            TimeStepControl::Adaptive { cfl, fourier, max_dt } => {
+                let mut dt = max_dt;
+                if rate > 0.0 {
+                    dt = dt.min(cfl / rate);
+                }
+                if explicit {
+                    dt = dt.min(fourier * h * h / nu);
+                }
+                if !dt.is_finite() {
+                    return Err(invalid(
+                        "max_dt",
+                        max_dt,
+                        "a finite cap: with Crank–Nicolson diffusion and no velocity scale nothing else limits Δt",
+                    ));
+                }
+                dt
+            }
+            TimeStepControl::Fixed(dt) => {
+                if dt * rate > CFL_LIMIT {
+                    return Err(Error::UnstableTimeStep {
+                        step: self.steps,
+                        dt,
+                        limit: CFL_LIMIT / rate,
+                        limit_name: "convective (CFL ≤ √3)",
+                        detail: format!("CFL = {:.3}", dt * rate),
+                    });
+                }
+                if explicit && nu * dt / (h * h) > fourier_max {
+                    return Err(Error::UnstableTimeStep {
+                        step: self.steps,
+                        dt,
+                        limit: fourier_max * h * h / nu,
+                        limit_name: "viscous (explicit diffusion)",
+                        detail: format!(
+                            "νΔt/h² = {:.3} > {fourier_max:.3}; use Crank–Nicolson or a smaller Δt",
+                            nu * dt / (h * h)
+                        ),
+                    });
+                }
+                dt
+            }
+        };
+        Ok((dt, dt * rate))
+    }
+
+    fn check_finite(&self) -> Result<()> {
+        let fields = [
+            (&self.velocity[0], "u", Location::Face(Axis::X)),
+            (&self.velocity[1], "v", Location::Face(Axis::Y)),
+            (&self.velocity[2], "w", Location::Face(Axis::Z)),
+            (&self.pressure, "p", Location::Centre),
+        ];
+        for (field, name, location) in fields {
+            if let Some((index, value)) = field.first_non_finite() {
+                let i = index.map(|v| v as isize);
+                return Err(Error::NonFinite {
+                    field: name,
+                    step: self.steps,
+                    index,
+                    position: self.grid.position(location, i[0], i[1], i[2]),
+                    value,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Boundary-face index, the first interior index and the outward sign of the normal
+/// component on face `(axis, side)`.
+fn outflow_indices(grid: &Grid, axis: Axis, side: Side) -> (isize, isize, f64) {
+    let n = grid.n[axis.index()] as isize;
+    match side {
+        Side::Low => (-1, 0, -1.0),
+        Side::High => (n - 1, n - 2, 1.0),
+    }
+}
+
+/// Interior indices of the other two axes on a face normal to `axis`.
+fn face_indices(grid: &Grid, axis: Axis) -> impl Iterator<Item = [isize; 3]> + Clone {
+    let a = axis.index();
+    let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+    let (nb, nc) = (grid.n[b] as isize, grid.n[c] as isize);
+    (0..nc).flat_map(move |q| {
+        (0..nb).map(move |p| {
+            let mut idx = [0isize; 3];
+            idx[b] = p;
+            idx[c] = q;
+            idx
+        })
+    })
+}
+
+fn at(mut idx: [isize; 3], axis: usize, value: isize) -> [isize; 3] {
+    idx[axis] = value;
+    idx
+}
+
+/// Net outward flux (m³/s) through the inflow faces, from the prescribed profiles at the
+/// same face points the ghost update uses.
+fn inflow_flux(grid: &Grid, bcs: &BoundaryConditions) -> f64 {
+    let mut flux = 0.0;
+    for axis in Axis::ALL {
+        for side in Side::BOTH {
+            if let VelocityBc::Inflow(profile) = bcs.face(axis, side) {
+                let sign = if side == Side::Low { -1.0 } else { 1.0 };
+                flux += face_points(grid, axis, side)
+                    .map(|x| sign * profile.velocity(x)[axis.index()] * grid.h * grid.h)
+                    .sum::<f64>();
+            }
+        }
+    }
+    flux
+}
+
+/// `dense = star − now` over the block `[0, shape)`.
+fn gather_difference(star: &Field, now: &Field, shape: [usize; 3], dense: &mut [f64]) {
+    let (sd, nd) = (star.data(), now.data());
+    dense.par_chunks_mut(shape[0] * shape[1]).enumerate().for_each(|(k, plane)| {
+        for j in 0..shape[1] {
+            let row = star.idx(0, j as isize, k as isize);
+            for i in 0..shape[0] {
+                plane[i + shape[0] * j] = sd[row + i] - nd[row + i];
+            }
+        }
+    });
+}
+
+/// `star = now + dense` over the block `[0, shape)`.
+fn scatter_sum(now: &Field, dense: &[f64], shape: [usize; 3], star: &mut Field) {
+    let g = star.ghost();
+    let sy = star.stride()[1];
+    let nd = now.data();
+    let sz = now.stride()[2];
+    star.interior_planes_mut().take(shape[2]).for_each(|(k, plane)| {
+        for j in 0..shape[1] {
+            let po = g + (j + g) * sy;
+            let o = (k + g) * sz + po;
+            for i in 0..shape[0] {
+                plane[po + i] = nd[o + i] + dense[i + shape[0] * (j + shape[1] * k)];
+            }
+        }
+    });
+}
+
+/// Copy a dense interior array into a field (ghosts untouched).
+fn scatter_sum_from_zero(dense: &[f64], field: &mut Field) {
+    let [nx, ny, _] = field.n();
+    let g = field.ghost();
+    let sy = field.stride()[1];
+    field.interior_planes_mut().for_each(|(k, plane)| {
+        for j in 0..ny {
+            let po = g + (j + g) * sy;
+            plane[po..po + nx].copy_from_slice(&dense[nx * (j + ny * k)..nx * (j + ny * k) + nx]);
+        }
+    });
+}
+
+/// For the face-located component `c` on a bounded axis: the known boundary increments
+/// `u*_b − uⁿ_b` at both boundary faces enter the right-hand side of the adjacent unknown
+/// with weight `coef = αΔtν/h²`.
+fn add_boundary_increment(star: &Field, now: &Field, c: usize, shape: [usize; 3], coef: f64, rhs: &mut [f64]) {
+    let n = star.n()[c] as isize;
+    let (b, d) = ((c + 1) % 3, (c + 2) % 3);
+    for q in 0..shape[d] {
+        for p in 0..shape[b] {
+            let mut idx = [0isize; 3];
+            idx[b] = p as isize;
+            idx[d] = q as isize;
+            for (boundary, unknown) in [(-1isize, 0usize), (n - 1, shape[c] - 1)] {
+                let bi = at(idx, c, boundary);
+                let delta = star.at(bi[0], bi[1], bi[2]) - now.at(bi[0], bi[1], bi[2]);
+                if delta != 0.0 {
+                    let mut ui = idx.map(|v| v as usize);
+                    ui[c] = unknown;
+                    rhs[ui[0] + shape[0] * (ui[1] + shape[1] * ui[2])] += coef * delta;
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,23 @@
+//! # ibm — staggered-grid incompressible flow for immersed-boundary simulations
+//!
+//! A CaNS-style solver: uniform MAC grid ([`grid`]), boundary conditions as data
+//! ([`bc`]), second-order central operators ([`ops`]), a low-storage RK3 fractional step
+//! with explicit or Crank–Nicolson diffusion ([`fluid`]), and pressure/Helmholtz solvers
+//! behind one trait ([`poisson`]): fast transforms + tridiagonal, and a faer sparse
+//! Cholesky reference. SI units throughout.
+
+pub mod bc;
+pub mod diagnostics;
+pub mod error;
+pub mod field;
+pub mod fluid;
+pub mod forcing;
+pub mod grid;
+pub mod ops;
+pub mod poisson;
+
+pub use bc::{BoundaryConditions, InflowProfile, VelocityBc};
+pub use error::{Error, Result};
+pub use field::Field;
+pub use fluid::{Diffusion, Fluid, FluidParams, StepInfo, TimeStepControl};
+pub use grid::{Axis, Grid, Location, Side};

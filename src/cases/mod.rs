@@ -1,0 +1,1 @@
+pub mod taylor_green;

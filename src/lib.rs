@@ -1,0 +1,2 @@
+//! ibmdem: canned verification cases and campaigns on top of the `ibm` solver.
+pub mod cases;
