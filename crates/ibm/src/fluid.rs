@@ -167,6 +167,24 @@ pub struct StepInfo {
     pub mean_pressure_gradient: Option<f64>,
 }
 
+/// Wall time spent in each part of the step, accumulated since construction (or the
+/// last [`Fluid::reset_timings`]).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Timings {
+    pub predictor: std::time::Duration,
+    pub boundaries: std::time::Duration,
+    pub helmholtz: std::time::Duration,
+    pub poisson: std::time::Duration,
+    pub projection: std::time::Duration,
+    pub steps: u64,
+}
+
+impl Timings {
+    pub fn total(&self) -> std::time::Duration {
+        self.predictor + self.boundaries + self.helmholtz + self.poisson + self.projection
+    }
+}
+
 /// Per-stage work arrays, allocated once.
 struct Work {
     velocity_star: [Field; 3],
@@ -192,6 +210,7 @@ pub struct Fluid {
     components: usize,
     time: f64,
     steps: u64,
+    timings: Timings,
 }
 
 impl Fluid {
@@ -243,6 +262,7 @@ impl Fluid {
             components,
             time: 0.0,
             steps: 0,
+            timings: Timings::default(),
         };
         fluid.fill_ghosts();
         Ok(fluid)
@@ -271,6 +291,14 @@ impl Fluid {
     pub fn steps(&self) -> u64 {
         self.steps
     }
+    /// Where the wall time went.
+    pub fn timings(&self) -> Timings {
+        self.timings
+    }
+    pub fn reset_timings(&mut self) {
+        self.timings = Timings::default();
+    }
+
     /// The mean pressure gradient along the controlled axis (Pa/m), if any.
     pub fn mean_pressure_gradient(&self) -> Option<f64> {
         self.params.mean_flow.map(|_| -self.mean_flow.driving_force)
@@ -305,6 +333,7 @@ impl Fluid {
         }
         self.time += dt;
         self.steps += 1;
+        self.timings.steps += 1;
         Ok(StepInfo {
             step: self.steps,
             time: self.time,
@@ -335,18 +364,25 @@ impl Fluid {
     /// One RK3 stage; returns the mean removed from the pressure right-hand side.
     fn substep(&mut self, rk: &RkStage, dt: f64) -> Result<f64> {
         let stage_dt = 2.0 * rk.alpha * dt;
+        let mut clock = Clock::start();
         self.predict_velocity(rk, dt);
+        clock.lap(&mut self.timings.predictor);
         self.advance_outflow(stage_dt);
         self.fill_star_ghosts();
+        clock.lap(&mut self.timings.boundaries);
         if self.params.diffusion == Diffusion::CrankNicolson {
             self.solve_viscous_implicitly(rk.alpha * dt)?;
             self.fill_star_ghosts();
+            clock.lap(&mut self.timings.helmholtz);
         }
         let rhs_mean = self.solve_pressure_correction(stage_dt)?;
+        clock.lap(&mut self.timings.poisson);
         self.project_velocity(stage_dt);
         self.update_pressure(rk.alpha * dt);
         self.hold_mean_flow(stage_dt);
+        clock.lap(&mut self.timings.projection);
         self.fill_ghosts();
+        clock.lap(&mut self.timings.boundaries);
         Ok(rhs_mean)
     }
 
@@ -684,5 +720,19 @@ fn add_boundary_increment(star: &Field, now: &Field, c: usize, shape: [usize; 3]
                 }
             }
         }
+    }
+}
+
+/// Accumulates elapsed wall time into [`Timings`] fields.
+struct Clock(std::time::Instant);
+
+impl Clock {
+    fn start() -> Self {
+        Clock(std::time::Instant::now())
+    }
+    fn lap(&mut self, into: &mut std::time::Duration) {
+        let now = std::time::Instant::now();
+        *into += now - self.0;
+        self.0 = now;
     }
 }

@@ -19,5 +19,7 @@ pub mod poisson;
 pub use bc::{BoundaryConditions, InflowProfile, VelocityBc};
 pub use error::{Error, Result};
 pub use field::Field;
-pub use fluid::{Diffusion, Fluid, FluidParams, StepInfo, TimeStepControl};
+pub use fluid::{Diffusion, Fluid, FluidParams, StepInfo, TimeStepControl, Timings};
+pub use forcing::MeanFlowControl;
+pub use poisson::PoissonBackend;
 pub use grid::{Axis, Grid, Location, Side};

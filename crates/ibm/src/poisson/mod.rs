@@ -167,7 +167,7 @@ pub enum PoissonError {
 }
 
 /// A solver of `σ x + c ∇²_h x = f`, in place on a dense array of [`Problem::shape`].
-pub trait PoissonSolver: Send {
+pub trait PoissonSolver: Send + Sync {
     fn problem(&self) -> &Problem;
     fn operator(&self) -> Operator;
     /// Overwrite `rhs` with the solution.

@@ -1,0 +1,95 @@
+//! Timing cases behind `ibmdem bench-step` and `ibmdem bench-poisson` (the criterion
+//! benches in `benches/` measure the same kernels).
+
+use super::taylor_green::vortex_3d;
+use ibm::poisson::{End, LineBc, LineLocation, Operator, PoissonSolver, Problem, SpectralSolver};
+use ibm::{Diffusion, TimeStepControl};
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct StepBench {
+    pub n: usize,
+    pub steps: usize,
+    pub threads: usize,
+    pub implicit: bool,
+    pub ns_per_cell_step: f64,
+    /// Fraction of the step spent in the pressure solves (Poisson only, not divergence
+    /// or projection).
+    pub poisson_share: f64,
+    pub helmholtz_share: f64,
+    pub predictor_share: f64,
+    pub projection_share: f64,
+    pub boundaries_share: f64,
+}
+
+/// Full RK3 steps of a 3-D periodic n³ box with a Taylor–Green field (Re 1600), timed
+/// after one warm-up step.
+pub fn step(n: usize, steps: usize, implicit: bool) -> ibm::Result<StepBench> {
+    let diffusion = if implicit { Diffusion::CrankNicolson } else { Diffusion::Explicit };
+    let mut fluid = vortex_3d(n, 1600.0, diffusion, TimeStepControl::default())?;
+    fluid.step()?;
+    fluid.reset_timings();
+    let start = Instant::now();
+    for _ in 0..steps {
+        fluid.step()?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let t = fluid.timings();
+    let total = t.total().as_secs_f64();
+    let share = |d: std::time::Duration| d.as_secs_f64() / total;
+    Ok(StepBench {
+        n,
+        steps,
+        threads: rayon::current_num_threads(),
+        implicit,
+        ns_per_cell_step: wall * 1e9 / ((n * n * n) as f64 * steps as f64),
+        poisson_share: share(t.poisson),
+        helmholtz_share: share(t.helmholtz),
+        predictor_share: share(t.predictor),
+        projection_share: share(t.projection),
+        boundaries_share: share(t.boundaries),
+    })
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PoissonBench {
+    pub n: usize,
+    pub bc: String,
+    pub threads: usize,
+    /// Median over the timed solves (ms).
+    pub ms_per_solve: f64,
+    pub ms_best: f64,
+    pub solves: usize,
+}
+
+/// The pressure problems benchmarked: fully periodic, or walls (Neumann) in z.
+pub fn poisson_problem(n: usize, walls: bool) -> Problem {
+    let p = LineBc::periodic(LineLocation::Cell);
+    let z = if walls { LineBc::new(LineLocation::Cell, End::Neumann, End::Neumann) } else { p };
+    Problem::new([n; 3], [p, p, z], 1.0 / n as f64).expect("valid problem")
+}
+
+pub fn poisson(n: usize, walls: bool, solves: usize) -> ibm::Result<PoissonBench> {
+    let problem = poisson_problem(n, walls);
+    let mut solver = SpectralSolver::new(problem.clone(), Operator::POISSON).map_err(ibm::Error::from)?;
+    let rhs: Vec<f64> = (0..problem.len()).map(|i| ((i * 7919) % 1013) as f64 - 506.0).collect();
+    let mut work = rhs.clone();
+    solver.solve(&mut work)?;
+    let mut times = Vec::with_capacity(solves);
+    for _ in 0..solves {
+        work.copy_from_slice(&rhs);
+        let t = Instant::now();
+        solver.solve(&mut work)?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(PoissonBench {
+        n,
+        bc: if walls { "walls" } else { "periodic" }.into(),
+        threads: rayon::current_num_threads(),
+        ms_per_solve: times[times.len() / 2],
+        ms_best: times[0],
+        solves,
+    })
+}
