@@ -89,13 +89,13 @@ impl VelocityBc {
 
 /// How the ghost of a tangential component is set.
 enum Tangential<'a> {
-    Dirichlet(&'a dyn Fn([f64; 3]) -> f64),
+    Dirichlet(&'a (dyn Fn([f64; 3]) -> f64 + Sync)),
     Neumann,
 }
 
 /// How the boundary value of a normal component is set.
 enum Normal<'a> {
-    Value(&'a dyn Fn([f64; 3]) -> f64),
+    Value(&'a (dyn Fn([f64; 3]) -> f64 + Sync)),
     /// Part of the solution (convective outflow): left as it is.
     Keep,
 }
@@ -355,36 +355,58 @@ pub fn face_points(grid: &Grid, axis: Axis, side: Side) -> impl Iterator<Item = 
     })
 }
 
-/// Every line along `axis` through the full (ghosted) extent of the other two axes:
-/// `(offset of index 0 along the axis, stride along the axis, index with the axis entry 0)`.
-/// It copies the field's shape, so the caller may hold the data mutably while iterating.
-fn lines(field: &Field, axis: Axis) -> impl Iterator<Item = (isize, isize, [isize; 3])> {
+/// Fields smaller than this (values) fill their ghosts on the calling thread.
+const PARALLEL_FILL_MIN_LEN: usize = 1 << 17;
+
+/// Visit every element of the slab at index `dst` along `axis` (over the full ghosted
+/// extent of the other two axes) together with the element at index `src` on the same
+/// line: `f(slice, dst offset, src offset, index of the dst element)`. Slabs normal to x
+/// and y lie inside each k-plane, so planes are processed in parallel with offsets
+/// relative to the plane; slabs normal to z are plane copies, done serially on the whole
+/// array.
+fn for_slab_pair(field: &mut Field, axis: Axis, dst: isize, src: isize, f: impl Fn(&mut [f64], usize, usize, [isize; 3]) + Sync) {
+    use rayon::prelude::*;
     let a = axis.index();
     let g = field.ghost() as isize;
     let n = field.n().map(|v| v as isize);
     let s = field.stride().map(|v| v as isize);
-    let (b, c) = ((a + 1) % 3, (a + 2) % 3);
-    (-g..n[c] + g).flat_map(move |q| {
-        (-g..n[b] + g).map(move |p| {
+    let field_len = field.data().len();
+    let lines = |plane: &mut [f64], k: isize| {
+        let inner = if a == 0 { 1 } else { 0 };
+        for p in -g..n[inner] + g {
             let mut idx = [0isize; 3];
-            idx[b] = p;
-            idx[c] = q;
-            let base = (idx[0] + g) * s[0] + (idx[1] + g) * s[1] + (idx[2] + g) * s[2];
-            (base, s[a], idx)
-        })
-    })
+            idx[inner] = p;
+            idx[2] = k;
+            let base = (idx[0] + g) * s[0] + (idx[1] + g) * s[1];
+            idx[a] = dst;
+            f(plane, (base + dst * s[a]) as usize, (base + src * s[a]) as usize, idx);
+        }
+    };
+    if a < 2 {
+        let plane_len = s[2] as usize;
+        // Small fields: a rayon round trip costs more than the copy.
+        if field_len > PARALLEL_FILL_MIN_LEN {
+            field.data_mut().par_chunks_mut(plane_len).enumerate().for_each(|(kk, plane)| lines(plane, kk as isize - g));
+        } else {
+            field.data_mut().chunks_mut(plane_len).enumerate().for_each(|(kk, plane)| lines(plane, kk as isize - g));
+        }
+    } else {
+        let data = field.data_mut();
+        for j in -g..n[1] + g {
+            for i in -g..n[0] + g {
+                let base = (i + g) * s[0] + (j + g) * s[1];
+                f(data, (base + (dst + g) * s[2]) as usize, (base + (src + g) * s[2]) as usize, [i, j, dst]);
+            }
+        }
+    }
 }
 
 fn fill_periodic(field: &mut Field, axis: Axis) {
     let n = field.n()[axis.index()] as isize;
     let g = field.ghost() as isize;
-    let data_lines = lines(field, axis);
-    let data = field.data_mut();
-    for (base, stride, _) in data_lines {
-        for m in 1..=g {
-            data[(base - m * stride) as usize] = data[(base + (n - m).rem_euclid(n) * stride) as usize];
-            data[(base + (n - 1 + m) * stride) as usize] = data[(base + (m - 1).rem_euclid(n) * stride) as usize];
-        }
+    for m in 1..=g {
+        for_slab_pair(field, axis, -m, (n - m).rem_euclid(n), |d, o, src, _| d[o] = d[src]);
+        for_slab_pair(field, axis, n - 1 + m, (m - 1).rem_euclid(n), |d, o, src, _| d[o] = d[src]);
     }
 }
 
@@ -392,28 +414,19 @@ fn fill_tangential(grid: &Grid, field: &mut Field, location: Location, axis: Axi
     let n = field.n()[axis.index()] as isize;
     let g = field.ghost() as isize;
     let a = axis.index();
-    for (base, stride, mut idx) in lines(field, axis) {
-        let wall = match rule {
-            Tangential::Dirichlet(value) => {
-                // Boundary face position of this line.
-                idx[a] = if side == Side::Low { 0 } else { n - 1 };
-                let mut x = grid.position(location, idx[0], idx[1], idx[2]);
-                x[a] = grid.origin[a] + if side == Side::Low { 0.0 } else { n as f64 * grid.h };
-                Some(value(x))
-            }
-            Tangential::Neumann => None,
+    let face = grid.origin[a] + if side == Side::Low { 0.0 } else { n as f64 * grid.h };
+    for m in 1..=g {
+        let (ghost, mirror) = match side {
+            Side::Low => (-m, m - 1),
+            Side::High => (n - 1 + m, n - m),
         };
-        let data = field.data_mut();
-        for m in 1..=g {
-            let (ghost, mirror) = match side {
-                Side::Low => (-m, m - 1),
-                Side::High => (n - 1 + m, n - m),
-            };
-            let inner = data[(base + mirror * stride) as usize];
-            data[(base + ghost * stride) as usize] = match wall {
-                Some(w) => 2.0 * w - inner,
-                None => inner,
-            };
+        match rule {
+            Tangential::Neumann => for_slab_pair(field, axis, ghost, mirror, |d, o, src, _| d[o] = d[src]),
+            Tangential::Dirichlet(value) => for_slab_pair(field, axis, ghost, mirror, |d, o, src, idx| {
+                let mut x = grid.position(location, idx[0], idx[1], idx[2]);
+                x[a] = face;
+                d[o] = 2.0 * value(x) - d[src];
+            }),
         }
     }
 }
@@ -422,21 +435,22 @@ fn fill_normal(grid: &Grid, field: &mut Field, location: Location, axis: Axis, s
     let n = field.n()[axis.index()] as isize;
     let g = field.ghost() as isize;
     let boundary = if side == Side::Low { -1 } else { n - 1 };
-    for (base, stride, mut idx) in lines(field, axis) {
-        idx[axis.index()] = boundary;
-        if let Normal::Value(value) = rule {
-            let x = grid.position(location, idx[0], idx[1], idx[2]);
-            field.data_mut()[(base + boundary * stride) as usize] = value(x);
-        }
-        let data = field.data_mut();
-        let ub = data[(base + boundary * stride) as usize];
-        let layers = if side == Side::Low { g - 1 } else { g };
-        for m in 1..=layers {
-            let (ghost, mirror) = match side {
-                Side::Low => (-1 - m, -1 + m),
-                Side::High => (n - 1 + m, n - 1 - m),
-            };
-            data[(base + ghost * stride) as usize] = 2.0 * ub - data[(base + mirror * stride) as usize];
-        }
+    if let Normal::Value(value) = rule {
+        for_slab_pair(field, axis, boundary, boundary, |d, o, _, idx| {
+            d[o] = value(grid.position(location, idx[0], idx[1], idx[2]))
+        });
+    }
+    let layers = if side == Side::Low { g - 1 } else { g };
+    for m in 1..=layers {
+        let (ghost, mirror) = match side {
+            Side::Low => (-1 - m, -1 + m),
+            Side::High => (n - 1 + m, n - 1 - m),
+        };
+        // Odd reflection about the boundary value: ghost = 2 u_b − mirror.
+        let offset = (ghost - boundary) * field.stride()[axis.index()] as isize;
+        for_slab_pair(field, axis, ghost, mirror, |d, o, src, _| {
+            let ub = d[(o as isize - offset) as usize];
+            d[o] = 2.0 * ub - d[src];
+        });
     }
 }

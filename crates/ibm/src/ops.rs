@@ -1,10 +1,14 @@
-//! Second-order central operators on the staggered grid, fused where they are used
-//! together. All kernels run over interior k-planes in parallel.
+//! Second-order central operators on the staggered grid. All kernels run over interior
+//! k-planes in parallel and, inside a plane, over x-rows as straight loops on shifted
+//! slices (so that they vectorise).
 //!
 //! Advection is in divergence (conservative) form with the interpolations of CaNS
-//! (Costa 2018, `mom.f90`): for u at the x-face `(i+½, j, k)`
-//! `∂(uu)/∂x ≈ [((u_{i+1}+u_i)/2)² − ((u_i+u_{i−1})/2)²] / h`,
-//! `∂(uv)/∂y ≈ [(u_{j+1}+u_j)(v_{i+1}+v_i)/4 − (u_j+u_{j−1})(v_{i+1,j−1}+v_{i,j−1})/4] / h`, …
+//! (Costa 2018, `mom.f90`). For component c and direction d (s_c, s_d the index strides)
+//!
+//!   ∂(u_c u_d)/∂x_d ≈ [F⁺ − F⁻] / h,
+//!   F⁺ = ¼ (u_c[o] + u_c[o + s_d]) (u_d[o] + u_d[o + s_c]),
+//!   F⁻ = ¼ (u_c[o − s_d] + u_c[o]) (u_d[o − s_d] + u_d[o − s_d + s_c]),
+//!
 //! which conserves momentum and, for a solenoidal field, kinetic energy.
 
 use crate::field::Field;
@@ -44,6 +48,18 @@ pub struct PredictorConstants {
     pub components: usize,
 }
 
+/// `len` values of `data` starting at `base + shift`.
+#[inline(always)]
+fn row(data: &[f64], base: usize, shift: isize, len: usize) -> &[f64] {
+    &data[(base as isize + shift) as usize..][..len]
+}
+
+/// Row scratch of one task.
+struct RowScratch {
+    h: Vec<f64>,
+    lap: Vec<f64>,
+}
+
 /// The predictor: evaluates `H = −∇·(uu) [+ ν∇²u]` for every component, writes `u*` and
 /// replaces `H_old` by `H`, in one pass over the velocity.
 pub fn predict(
@@ -55,14 +71,15 @@ pub fn predict(
     w: PredictorWeights,
     terms: ExplicitTerms,
 ) {
-    let [u, v, wv] = [&vel[0], &vel[1], &vel[2]];
-    let [nx, ny, _] = u.n();
-    let g = u.ghost();
-    let [_, sy, sz] = u.stride();
-    let (ud, vd, wd, pd) = (u.data(), v.data(), wv.data(), p.data());
+    let [nx, ny, _] = vel[0].n();
+    let g = vel[0].ghost();
+    let [_, sy, sz] = vel[0].stride();
+    let strides = [1isize, sy as isize, sz as isize];
+    let data = [vel[0].data(), vel[1].data(), vel[2].data()];
+    let pd = p.data();
     let inv_h = 1.0 / c.h;
-    let inv_h2 = inv_h * inv_h;
-    let inv_rho = 1.0 / c.rho;
+    let nu_inv_h2 = c.nu * inv_h * inv_h;
+    let need_laplacian = terms.diffusion || w.laplacian_dt != 0.0;
     let [s0, s1, s2] = star;
     let [h0, h1, h2] = h_old;
     s0.interior_planes_mut()
@@ -71,98 +88,96 @@ pub fn predict(
         .zip(h0.interior_planes_mut())
         .zip(h1.interior_planes_mut())
         .zip(h2.interior_planes_mut())
-        .for_each(|((((((k, su), (_, sv)), (_, sw)), (_, hu)), (_, hv)), (_, hw))| {
-            let plane0 = (k + g) * sz;
-            for j in 0..ny {
-                for i in 0..nx {
-                    let po = (i + g) + (j + g) * sy;
-                    let o = plane0 + po;
-                    let lap = |f: &[f64]| {
-                        (f[o + 1] + f[o - 1] + f[o + sy] + f[o - sy] + f[o + sz] + f[o - sz] - 6.0 * f[o]) * inv_h2
-                    };
-                    // Each component: H, then the predictor.
-                    let stage = |d: &[f64], adv: f64, grad_p: f64, force: f64, hh: &mut [f64], ss: &mut [f64]| {
-                        let mut hnew = 0.0;
-                        let mut l = 0.0;
+        .for_each_init(
+            || RowScratch { h: vec![0.0; nx], lap: vec![0.0; nx] },
+            |rs, ((((((k, su), (_, sv)), (_, sw)), (_, hu)), (_, hv)), (_, hw))| {
+                let mut outputs: [(&mut [f64], &mut [f64]); 3] = [(su, hu), (sv, hv), (sw, hw)];
+                for j in 0..ny {
+                    let po = g + (j + g) * sy;
+                    let base = (k + g) * sz + po;
+                    for (comp, (star_plane, hold_plane)) in outputs.iter_mut().enumerate().take(c.components) {
+                        let hnew = &mut rs.h[..];
+                        hnew.fill(0.0);
                         if terms.advection {
-                            hnew -= adv;
+                            for dir in 0..c.components {
+                                subtract_flux_divergence(&data, comp, dir, strides, base, inv_h, hnew);
+                            }
                         }
-                        if terms.diffusion || w.laplacian_dt != 0.0 {
-                            l = c.nu * lap(d);
+                        if need_laplacian {
+                            laplacian_row(data[comp], base, strides, nu_inv_h2, &mut rs.lap);
+                            if terms.diffusion {
+                                hnew.iter_mut().zip(&rs.lap).for_each(|(hv, l)| *hv += l);
+                            }
                         }
-                        if terms.diffusion {
-                            hnew += l;
+                        let uc = row(data[comp], base, 0, nx);
+                        let pc = row(pd, base, 0, nx);
+                        let pn = row(pd, base, strides[comp], nx);
+                        let force = w.stage_dt * c.body_force[comp] / c.rho;
+                        let grad_coef = w.stage_dt * inv_h / c.rho;
+                        let out = &mut star_plane[po..po + nx];
+                        let hold = &mut hold_plane[po..po + nx];
+                        let lap = &rs.lap[..];
+                        for i in 0..nx {
+                            let l = if need_laplacian { lap[i] } else { 0.0 };
+                            out[i] = uc[i] + w.gamma_dt * hnew[i] + w.zeta_dt * hold[i] + force
+                                - grad_coef * (pn[i] - pc[i])
+                                + w.laplacian_dt * l;
+                            hold[i] = hnew[i];
                         }
-                        ss[po] = d[o]
-                            + w.gamma_dt * hnew
-                            + w.zeta_dt * hh[po]
-                            + w.stage_dt * (force - grad_p) * inv_rho
-                            + w.laplacian_dt * l;
-                        hh[po] = hnew;
-                    };
-                    let (au, av, aw) = if terms.advection {
-                        advection(ud, vd, wd, o, sy, sz, inv_h, c.components)
-                    } else {
-                        (0.0, 0.0, 0.0)
-                    };
-                    stage(ud, au, (pd[o + 1] - pd[o]) * inv_h, c.body_force[0], hu, su);
-                    stage(vd, av, (pd[o + sy] - pd[o]) * inv_h, c.body_force[1], hv, sv);
-                    if c.components == 3 {
-                        stage(wd, aw, (pd[o + sz] - pd[o]) * inv_h, c.body_force[2], hw, sw);
                     }
                 }
-            }
-        });
+            },
+        );
 }
 
-/// ∇·(u u) for the three components at offset `o` (see the module documentation).
+/// `h −= [F⁺ − F⁻] / h` for component `c` and direction `d` (module documentation).
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn advection(u: &[f64], v: &[f64], w: &[f64], o: usize, sy: usize, sz: usize, inv_h: f64, components: usize) -> (f64, f64, f64) {
-    let sq = |a: f64| a * a;
-    // u at the x-face
-    let uuip = 0.25 * sq(u[o + 1] + u[o]);
-    let uuim = 0.25 * sq(u[o - 1] + u[o]);
-    let uvjp = 0.25 * (u[o + sy] + u[o]) * (v[o + 1] + v[o]);
-    let uvjm = 0.25 * (u[o - sy] + u[o]) * (v[o + 1 - sy] + v[o - sy]);
-    let uwkp = 0.25 * (u[o + sz] + u[o]) * (w[o + 1] + w[o]);
-    let uwkm = 0.25 * (u[o - sz] + u[o]) * (w[o + 1 - sz] + w[o - sz]);
-    let adv_u = (uuip - uuim + uvjp - uvjm + uwkp - uwkm) * inv_h;
-    // v at the y-face
-    let uvip = 0.25 * (u[o] + u[o + sy]) * (v[o + 1] + v[o]);
-    let uvim = 0.25 * (u[o - 1] + u[o - 1 + sy]) * (v[o - 1] + v[o]);
-    let vvjp = 0.25 * sq(v[o + sy] + v[o]);
-    let vvjm = 0.25 * sq(v[o - sy] + v[o]);
-    let wvkp = 0.25 * (w[o] + w[o + sy]) * (v[o + sz] + v[o]);
-    let wvkm = 0.25 * (w[o - sz] + w[o + sy - sz]) * (v[o - sz] + v[o]);
-    let adv_v = (uvip - uvim + vvjp - vvjm + wvkp - wvkm) * inv_h;
-    if components == 2 {
-        return (adv_u, adv_v, 0.0);
+fn subtract_flux_divergence(data: &[&[f64]; 3], c: usize, d: usize, s: [isize; 3], base: usize, inv_h: f64, h: &mut [f64]) {
+    let n = h.len();
+    let (sc, sd) = (s[c], s[d]);
+    let uc0 = row(data[c], base, 0, n);
+    let ucp = row(data[c], base, sd, n);
+    let ucm = row(data[c], base, -sd, n);
+    let ud0 = row(data[d], base, 0, n);
+    let udc = row(data[d], base, sc, n);
+    let udm = row(data[d], base, -sd, n);
+    let udmc = row(data[d], base, sc - sd, n);
+    let q = 0.25 * inv_h;
+    for i in 0..n {
+        let plus = (uc0[i] + ucp[i]) * (ud0[i] + udc[i]);
+        let minus = (ucm[i] + uc0[i]) * (udm[i] + udmc[i]);
+        h[i] -= q * (plus - minus);
     }
-    // w at the z-face
-    let uwip = 0.25 * (u[o] + u[o + sz]) * (w[o + 1] + w[o]);
-    let uwim = 0.25 * (u[o - 1] + u[o - 1 + sz]) * (w[o - 1] + w[o]);
-    let vwjp = 0.25 * (v[o] + v[o + sz]) * (w[o + sy] + w[o]);
-    let vwjm = 0.25 * (v[o - sy] + v[o - sy + sz]) * (w[o - sy] + w[o]);
-    let wwkp = 0.25 * sq(w[o + sz] + w[o]);
-    let wwkm = 0.25 * sq(w[o - sz] + w[o]);
-    let adv_w = (uwip - uwim + vwjp - vwjm + wwkp - wwkm) * inv_h;
-    (adv_u, adv_v, adv_w)
+}
+
+/// `out = coef · (7-point sum − 6 centre)` along one row (coef = ν/h² for ν∇²).
+#[inline(always)]
+fn laplacian_row(d: &[f64], base: usize, s: [isize; 3], coef: f64, out: &mut [f64]) {
+    let n = out.len();
+    let c = row(d, base, 0, n);
+    let (e, wst) = (row(d, base, s[0], n), row(d, base, -s[0], n));
+    let (nn, ss) = (row(d, base, s[1], n), row(d, base, -s[1], n));
+    let (t, b) = (row(d, base, s[2], n), row(d, base, -s[2], n));
+    for i in 0..n {
+        out[i] = coef * (e[i] + wst[i] + nn[i] + ss[i] + t[i] + b[i] - 6.0 * c[i]);
+    }
 }
 
 /// `out = scale · ∇·u` at cell centres, into a dense array of the interior (x fastest).
 pub fn divergence(vel: &[Field; 3], h: f64, scale: f64, out: &mut [f64]) {
-    let [u, v, w] = [&vel[0], &vel[1], &vel[2]];
-    let [nx, ny, _] = u.n();
-    let [_, sy, sz] = u.stride();
-    let (ud, vd, wd) = (u.data(), v.data(), w.data());
+    let [nx, ny, _] = vel[0].n();
+    let [_, sy, sz] = vel[0].stride();
+    let (ud, vd, wd) = (vel[0].data(), vel[1].data(), vel[2].data());
     let f = scale / h;
     out.par_chunks_mut(nx * ny).enumerate().for_each(|(k, plane)| {
         for j in 0..ny {
-            let row = u.idx(0, j as isize, k as isize);
+            let base = vel[0].idx(0, j as isize, k as isize);
+            let (u0, uw) = (row(ud, base, 0, nx), row(ud, base, -1, nx));
+            let (v0, vs) = (row(vd, base, 0, nx), row(vd, base, -(sy as isize), nx));
+            let (w0, wb) = (row(wd, base, 0, nx), row(wd, base, -(sz as isize), nx));
+            let out = &mut plane[j * nx..(j + 1) * nx];
             for i in 0..nx {
-                let o = row + i;
-                plane[i + nx * j] = f * (ud[o] - ud[o - 1] + vd[o] - vd[o - sy] + wd[o] - wd[o - sz]);
+                out[i] = f * (u0[i] - uw[i] + v0[i] - vs[i] + w0[i] - wb[i]);
             }
         }
     });
@@ -177,15 +192,16 @@ pub fn project(star: &[Field; 3], phi: &Field, h: f64, coef: f64, vel: &mut [Fie
     let pd = phi.data();
     let f = coef / h;
     for (c, (s, u)) in star.iter().zip(vel.iter_mut()).enumerate().take(components) {
-        let step = [1, sy, sz][c];
+        let step = [1, sy, sz][c] as isize;
         let sd = s.data();
         u.interior_planes_mut().for_each(|(k, plane)| {
-            let plane0 = (k + g) * sz;
             for j in 0..ny {
+                let po = g + (j + g) * sy;
+                let base = (k + g) * sz + po;
+                let (s0, p0, pn) = (row(sd, base, 0, nx), row(pd, base, 0, nx), row(pd, base, step, nx));
+                let out = &mut plane[po..po + nx];
                 for i in 0..nx {
-                    let po = (i + g) + (j + g) * sy;
-                    let o = plane0 + po;
-                    plane[po] = sd[o] - f * (pd[o + step] - pd[o]);
+                    out[i] = s0[i] - f * (pn[i] - p0[i]);
                 }
             }
         });
@@ -197,17 +213,28 @@ pub fn update_pressure(p: &mut Field, phi: &Field, h: f64, coef: f64) {
     let [nx, ny, _] = phi.n();
     let g = phi.ghost();
     let [_, sy, sz] = phi.stride();
+    let strides = [1isize, sy as isize, sz as isize];
     let pd = phi.data();
     let f = coef / (h * h);
-    p.interior_planes_mut().for_each(|(k, plane)| {
-        let plane0 = (k + g) * sz;
-        for j in 0..ny {
-            for i in 0..nx {
-                let po = (i + g) + (j + g) * sy;
-                let o = plane0 + po;
-                let lap = pd[o + 1] + pd[o - 1] + pd[o + sy] + pd[o - sy] + pd[o + sz] + pd[o - sz] - 6.0 * pd[o];
-                plane[po] += pd[o] - f * lap;
+    p.interior_planes_mut().for_each_init(
+        || vec![0.0; nx],
+        |lap, (k, plane)| {
+            for j in 0..ny {
+                let po = g + (j + g) * sy;
+                let base = (k + g) * sz + po;
+                let p0 = row(pd, base, 0, nx);
+                let out = &mut plane[po..po + nx];
+                if f != 0.0 {
+                    laplacian_row(pd, base, strides, f, lap);
+                    for i in 0..nx {
+                        out[i] += p0[i] - lap[i];
+                    }
+                } else {
+                    for i in 0..nx {
+                        out[i] += p0[i];
+                    }
+                }
             }
-        }
-    });
+        },
+    );
 }
