@@ -8,7 +8,11 @@ use serde::Serialize;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "ibmdem", version, about = "Particle-resolved flow solver for calibrating CFD-DEM closures")]
+#[command(
+    name = "ibmdem",
+    version,
+    about = "Particle-resolved flow solver for calibrating CFD-DEM closures"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -77,7 +81,10 @@ enum PoissonBc {
 
 fn emit<T: Serialize>(json: bool, report: &T, human: impl FnOnce(&T) -> String) {
     if json {
-        println!("{}", serde_json::to_string(report).expect("reports serialise"));
+        println!(
+            "{}",
+            serde_json::to_string(report).expect("reports serialise")
+        );
     } else {
         println!("{}", human(report));
     }
@@ -91,15 +98,27 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             }
             let r = cases::taylor_green::spatial_convergence(&n)?;
             emit(json, &r, |r| {
-                let mut s = format!("2-D Taylor–Green, ν = {}, t = {}, CFL {}\n   n   L2 error    order\n", r.nu, r.final_time, r.cfl);
+                let mut s = format!(
+                    "2-D Taylor–Green, ν = {}, t = {}, CFL {}\n   n   L2 error    order\n",
+                    r.nu, r.final_time, r.cfl
+                );
                 for (i, (n, e)) in r.n.iter().zip(&r.error_l2).enumerate() {
-                    let o = if i > 0 { format!("{:.3}", r.order[i - 1]) } else { "-".into() };
+                    let o = if i > 0 {
+                        format!("{:.3}", r.order[i - 1])
+                    } else {
+                        "-".into()
+                    };
                     s += &format!("{n:4}   {e:.3e}   {o}\n");
                 }
                 s
             });
         }
-        Command::Cavity { re, n, diffusion, json } => {
+        Command::Cavity {
+            re,
+            n,
+            diffusion,
+            json,
+        } => {
             if n < 4 {
                 return Err("--n: at least 4 cells".into());
             }
@@ -124,7 +143,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 s
             });
         }
-        Command::BenchStep { n, steps, implicit, json } => {
+        Command::BenchStep {
+            n,
+            steps,
+            implicit,
+            json,
+        } => {
             let r = cases::bench::step(n, steps.max(1), implicit)?;
             emit(json, &r, |r| {
                 format!(
@@ -134,9 +158,19 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 )
             });
         }
-        Command::BenchPoisson { n, bc, solves, json } => {
+        Command::BenchPoisson {
+            n,
+            bc,
+            solves,
+            json,
+        } => {
             let r = cases::bench::poisson(n, matches!(bc, PoissonBc::Walls), solves.max(1))?;
-            emit(json, &r, |r| format!("{}³ {} Poisson, {} threads: median {:.2} ms, best {:.2} ms", r.n, r.bc, r.threads, r.ms_per_solve, r.ms_best));
+            emit(json, &r, |r| {
+                format!(
+                    "{}³ {} Poisson, {} threads: median {:.2} ms, best {:.2} ms",
+                    r.n, r.bc, r.threads, r.ms_per_solve, r.ms_best
+                )
+            });
         }
     }
     Ok(())

@@ -4,15 +4,20 @@
 
 use ibm::diagnostics::{kinetic_energy, scaled_divergence};
 use ibm::{
-    Axis, BoundaryConditions, Diffusion, Error, Fluid, FluidParams, Grid, InflowProfile, PoissonBackend, Side,
-    TimeStepControl, VelocityBc,
+    Axis, BoundaryConditions, Diffusion, Error, Fluid, FluidParams, Grid, InflowProfile,
+    PoissonBackend, Side, TimeStepControl, VelocityBc,
 };
 use ibmdem::cases::{cavity, channel, taylor_green};
 
 #[test]
 fn taylor_green_2d_spatial_order_at_least_1_9() {
     let r = taylor_green::spatial_convergence(&[32, 64]).unwrap();
-    assert!(r.order[0] >= 1.9, "observed order {:?}, errors {:?}", r.order, r.error_l2);
+    assert!(
+        r.order[0] >= 1.9,
+        "observed order {:?}, errors {:?}",
+        r.order,
+        r.error_l2
+    );
 }
 
 #[test]
@@ -21,11 +26,20 @@ fn taylor_green_2d_temporal_order_crank_nicolson_at_least_2() {
     let r = taylor_green::temporal_convergence(32, 0.1, Diffusion::CrankNicolson).unwrap();
     // Measured 2.02 and 2.07; Crank–Nicolson is second order, so ≥ 2 up to 1 % asymptotic scatter.
     for o in &r.order {
-        assert!(*o >= 1.98, "temporal orders {:?}, errors {:?}", r.order, r.error_l2);
+        assert!(
+            *o >= 1.98,
+            "temporal orders {:?}, errors {:?}",
+            r.order,
+            r.error_l2
+        );
     }
     // Explicit diffusion keeps RK3's third order.
     let r = taylor_green::temporal_convergence(32, 0.1, Diffusion::Explicit).unwrap();
-    assert!(r.order.iter().all(|&o| o >= 2.9), "explicit orders {:?}", r.order);
+    assert!(
+        r.order.iter().all(|&o| o >= 2.9),
+        "explicit orders {:?}",
+        r.order
+    );
 }
 
 #[test]
@@ -34,7 +48,12 @@ fn poiseuille_steady_profile_is_the_discrete_exact_solution() {
         let coarse = channel::run(8, channel::Drive::BodyForce(8.0), diffusion, 4.0).unwrap();
         let fine = channel::run(16, channel::Drive::BodyForce(8.0), diffusion, 4.0).unwrap();
         for r in [&coarse, &fine] {
-            assert!(r.error_vs_discrete < 1e-8, "{diffusion:?} ny = {}: {:e}", r.ny, r.error_vs_discrete);
+            assert!(
+                r.error_vs_discrete < 1e-8,
+                "{diffusion:?} ny = {}: {:e}",
+                r.ny,
+                r.error_vs_discrete
+            );
         }
         // The wall offset G h²/(8μ) relative to u_max = G H²/(8μ) is (h/H)²: second order.
         assert!((coarse.error_vs_continuous - 1.0 / 64.0).abs() < 1e-8);
@@ -46,10 +65,18 @@ fn poiseuille_steady_profile_is_the_discrete_exact_solution() {
 fn bulk_velocity_controller_holds_target_and_reports_the_pressure_gradient() {
     for diffusion in [Diffusion::Explicit, Diffusion::CrankNicolson] {
         let r = channel::run(16, channel::Drive::BulkVelocity(1.0), diffusion, 4.0).unwrap();
-        assert!((r.bulk_velocity - 1.0).abs() < 1e-12, "bulk {}", r.bulk_velocity);
+        assert!(
+            (r.bulk_velocity - 1.0).abs() < 1e-12,
+            "bulk {}",
+            r.bulk_velocity
+        );
         // Discrete Poiseuille: G = 12 μ U_b / (H² + 2h²), H = 1, h = 1/16, μ = 1.
         let expected = 12.0 / (1.0 + 2.0 / 256.0);
-        assert!((r.driving_force - expected).abs() < 1e-8 * expected, "G = {} vs {expected}", r.driving_force);
+        assert!(
+            (r.driving_force - expected).abs() < 1e-8 * expected,
+            "G = {} vs {expected}",
+            r.driving_force
+        );
         assert!(r.error_vs_discrete < 1e-8);
     }
 }
@@ -60,8 +87,16 @@ fn lid_driven_cavity_re100_matches_ghia_within_0_02() {
     let r = cavity::run(64, 100.0, Diffusion::CrankNicolson, |_, _, _| {}).unwrap();
     assert!(r.converged, "residual {}", r.residual);
     let g = r.ghia.unwrap();
-    assert!(g.max_abs_error_u <= ghia.tolerance, "u: {}", g.max_abs_error_u);
-    assert!(g.max_abs_error_v <= ghia.tolerance, "v: {}", g.max_abs_error_v);
+    assert!(
+        g.max_abs_error_u <= ghia.tolerance,
+        "u: {}",
+        g.max_abs_error_u
+    );
+    assert!(
+        g.max_abs_error_v <= ghia.tolerance,
+        "v: {}",
+        g.max_abs_error_v
+    );
     // Profiles are in ascending coordinates.
     assert!(r.u_centerline.y.windows(2).all(|w| w[0] < w[1]));
     assert!(r.v_centerline.x.windows(2).all(|w| w[0] < w[1]));
@@ -69,14 +104,27 @@ fn lid_driven_cavity_re100_matches_ghia_within_0_02() {
 
 #[test]
 fn taylor_green_3d_energy_decays_monotonically_at_cfl_0_8() {
-    let control = TimeStepControl::Adaptive { cfl: 0.8, fourier: 0.15, max_dt: f64::INFINITY };
+    let control = TimeStepControl::Adaptive {
+        cfl: 0.8,
+        fourier: 0.15,
+        max_dt: f64::INFINITY,
+    };
     let mut fluid = taylor_green::vortex_3d(32, 1600.0, Diffusion::Explicit, control).unwrap();
     let history = taylor_green::energy_history(&mut fluid, 400).unwrap();
     for w in history.windows(2) {
-        assert!(w[1].1 < w[0].1, "kinetic energy rose at t = {}: {} -> {}", w[1].0, w[0].1, w[1].1);
+        assert!(
+            w[1].1 < w[0].1,
+            "kinetic energy rose at t = {}: {} -> {}",
+            w[1].0,
+            w[0].1,
+            w[1].1
+        );
     }
     let (t_end, e_end) = *history.last().unwrap();
-    assert!(t_end > 10.0, "the run covers the vortex breakdown (t = {t_end})");
+    assert!(
+        t_end > 10.0,
+        "the run covers the vortex breakdown (t = {t_end})"
+    );
     assert!(e_end.is_finite() && e_end > 0.0);
     assert!(scaled_divergence(fluid.velocity(), fluid.grid()) <= 1e-12);
 }
@@ -84,7 +132,13 @@ fn taylor_green_3d_energy_decays_monotonically_at_cfl_0_8() {
 #[test]
 fn divergence_after_projection_is_round_off() {
     // Periodic box, wall-bounded cavity and Crank–Nicolson channel.
-    let mut tg = taylor_green::vortex_3d(16, 100.0, Diffusion::CrankNicolson, TimeStepControl::default()).unwrap();
+    let mut tg = taylor_green::vortex_3d(
+        16,
+        100.0,
+        Diffusion::CrankNicolson,
+        TimeStepControl::default(),
+    )
+    .unwrap();
     let mut cav = cavity::cavity(32, 100.0, Diffusion::Explicit).unwrap();
     for _ in 0..5 {
         tg.step().unwrap();
@@ -102,10 +156,18 @@ fn inflow_outflow_divergence_stays_at_round_off() {
     for diffusion in [Diffusion::Explicit, Diffusion::CrankNicolson] {
         let grid = Grid::new([24, 12, 6], 0.1).unwrap();
         let bcs = BoundaryConditions::periodic()
-            .with(Axis::X, Side::Low, VelocityBc::Inflow(InflowProfile::linear_shear(1.0, 0.5, Axis::Y, 0.6)))
+            .with(
+                Axis::X,
+                Side::Low,
+                VelocityBc::Inflow(InflowProfile::linear_shear(1.0, 0.5, Axis::Y, 0.6)),
+            )
             .with(Axis::X, Side::High, VelocityBc::ConvectiveOutflow)
             .with_both(Axis::Y, VelocityBc::FreeSlip);
-        let params = FluidParams { viscosity: 0.01, diffusion, ..Default::default() };
+        let params = FluidParams {
+            viscosity: 0.01,
+            diffusion,
+            ..Default::default()
+        };
         let mut fluid = Fluid::new(grid, bcs, params).unwrap();
         fluid.set_velocity(|c, x| match c {
             Axis::X => 1.0 + 0.3 * (x[0] * 3.0).sin() * (x[1] * 5.0).cos(),
@@ -115,8 +177,16 @@ fn inflow_outflow_divergence_stays_at_round_off() {
         for _ in 0..30 {
             let info = fluid.step().unwrap();
             let div = scaled_divergence(fluid.velocity(), fluid.grid());
-            assert!(div <= 1e-12, "{diffusion:?} step {}: scaled divergence {div:e}", info.step);
-            assert!(info.poisson_rhs_mean.abs() < 1e-12, "net boundary flux left: {:e}", info.poisson_rhs_mean);
+            assert!(
+                div <= 1e-12,
+                "{diffusion:?} step {}: scaled divergence {div:e}",
+                info.step
+            );
+            assert!(
+                info.poisson_rhs_mean.abs() < 1e-12,
+                "net boundary flux left: {:e}",
+                info.poisson_rhs_mean
+            );
         }
     }
 }
@@ -129,8 +199,18 @@ fn direct_and_spectral_pressure_backends_agree() {
         let bcs = BoundaryConditions::periodic()
             .with_both(Axis::X, VelocityBc::no_slip())
             .with(Axis::Y, Side::Low, VelocityBc::FreeSlip)
-            .with(Axis::Y, Side::High, VelocityBc::Wall { velocity: [1.0, 0.0, 0.0] });
-        let params = FluidParams { viscosity: 0.01, poisson: backend, ..Default::default() };
+            .with(
+                Axis::Y,
+                Side::High,
+                VelocityBc::Wall {
+                    velocity: [1.0, 0.0, 0.0],
+                },
+            );
+        let params = FluidParams {
+            viscosity: 0.01,
+            poisson: backend,
+            ..Default::default()
+        };
         let mut f = Fluid::new(grid, bcs, params).unwrap();
         for _ in 0..20 {
             f.step().unwrap();
@@ -152,12 +232,16 @@ fn direct_and_spectral_pressure_backends_agree() {
 #[test]
 fn kinetic_energy_of_2d_taylor_green_decays_at_the_viscous_rate() {
     // E(t) = E(0) exp(−4νt) (reference README §1); discretely to O(h²).
-    let mut f = taylor_green::vortex_2d(64, Diffusion::CrankNicolson, TimeStepControl::default()).unwrap();
+    let mut f =
+        taylor_green::vortex_2d(64, Diffusion::CrankNicolson, TimeStepControl::default()).unwrap();
     let e0 = kinetic_energy(f.velocity(), f.grid());
     f.advance_to(1.0).unwrap();
     let ratio = kinetic_energy(f.velocity(), f.grid()) / e0;
     let exact = (-4.0 * taylor_green::NU).exp();
-    assert!((ratio / exact - 1.0).abs() < 2e-3, "E(1)/E(0) = {ratio}, exact {exact}");
+    assert!(
+        (ratio / exact - 1.0).abs() < 2e-3,
+        "E(1)/E(0) = {ratio}, exact {exact}"
+    );
 }
 
 // ---- bad input: typed errors with clear messages -------------------------------------
@@ -173,60 +257,157 @@ fn expect_err(r: ibm::Result<Fluid>) -> Error {
 fn bad_input_is_a_typed_error_naming_the_parameter() {
     let grid = Grid::new([8, 8, 8], 0.1).unwrap();
     for mu in [0.0, -1e-3, f64::NAN] {
-        let e = expect_err(Fluid::new(grid.clone(), BoundaryConditions::periodic(), FluidParams { viscosity: mu, ..Default::default() }));
-        assert!(matches!(e, Error::InvalidParameter { name: "viscosity", .. }), "{e}");
-        assert!(e.to_string().contains("viscosity") && e.to_string().contains("> 0"), "{e}");
+        let e = expect_err(Fluid::new(
+            grid.clone(),
+            BoundaryConditions::periodic(),
+            FluidParams {
+                viscosity: mu,
+                ..Default::default()
+            },
+        ));
+        assert!(
+            matches!(
+                e,
+                Error::InvalidParameter {
+                    name: "viscosity",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(
+            e.to_string().contains("viscosity") && e.to_string().contains("> 0"),
+            "{e}"
+        );
     }
     let e = Grid::from_lengths([1.0, 1.0, 2.0], [8, 8, 8]).unwrap_err();
     assert!(matches!(e, Error::UnequalSpacing { .. }), "{e}");
     assert!(e.to_string().contains("spacing"));
 
     // An inflow on a periodic axis.
-    let bcs = BoundaryConditions::periodic().with(Axis::X, Side::Low, VelocityBc::Inflow(InflowProfile::Uniform([1.0, 0.0, 0.0])));
+    let bcs = BoundaryConditions::periodic().with(
+        Axis::X,
+        Side::Low,
+        VelocityBc::Inflow(InflowProfile::Uniform([1.0, 0.0, 0.0])),
+    );
     let e = expect_err(Fluid::new(grid.clone(), bcs, FluidParams::default()));
-    assert!(matches!(e, Error::BoundaryCondition { axis: Axis::X, .. }), "{e}");
+    assert!(
+        matches!(e, Error::BoundaryCondition { axis: Axis::X, .. }),
+        "{e}"
+    );
     assert!(e.to_string().contains("periodic"), "{e}");
 
     // A CFL above √3 requested.
-    let params = FluidParams { time_step: TimeStepControl::Adaptive { cfl: 2.0, fourier: 0.1, max_dt: 1.0 }, ..Default::default() };
-    let e = expect_err(Fluid::new(grid.clone(), BoundaryConditions::periodic(), params));
-    assert!(matches!(e, Error::InvalidParameter { name: "cfl", .. }), "{e}");
+    let params = FluidParams {
+        time_step: TimeStepControl::Adaptive {
+            cfl: 2.0,
+            fourier: 0.1,
+            max_dt: 1.0,
+        },
+        ..Default::default()
+    };
+    let e = expect_err(Fluid::new(
+        grid.clone(),
+        BoundaryConditions::periodic(),
+        params,
+    ));
+    assert!(
+        matches!(e, Error::InvalidParameter { name: "cfl", .. }),
+        "{e}"
+    );
 
     // A fixed Δt that violates the convective limit is refused at the first step.
-    let mut f = Fluid::new(grid.clone(), BoundaryConditions::periodic(), FluidParams { time_step: TimeStepControl::Fixed(0.5), ..Default::default() }).unwrap();
+    let mut f = Fluid::new(
+        grid.clone(),
+        BoundaryConditions::periodic(),
+        FluidParams {
+            time_step: TimeStepControl::Fixed(0.5),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     f.set_velocity(|c, _| if c == Axis::X { 1.0 } else { 0.0 });
     let e = f.step().unwrap_err();
     assert!(matches!(e, Error::UnstableTimeStep { step: 0, .. }), "{e}");
     assert!(e.to_string().contains("CFL"), "{e}");
 
     // And one that violates the explicit viscous limit.
-    let mut f = Fluid::new(grid.clone(), BoundaryConditions::periodic(), FluidParams { viscosity: 1.0, time_step: TimeStepControl::Fixed(0.01), ..Default::default() }).unwrap();
+    let mut f = Fluid::new(
+        grid.clone(),
+        BoundaryConditions::periodic(),
+        FluidParams {
+            viscosity: 1.0,
+            time_step: TimeStepControl::Fixed(0.01),
+            ..Default::default()
+        },
+    )
+    .unwrap();
     let e = f.step().unwrap_err();
-    assert!(matches!(e, Error::UnstableTimeStep { .. }) && e.to_string().contains("viscous"), "{e}");
+    assert!(
+        matches!(e, Error::UnstableTimeStep { .. }) && e.to_string().contains("viscous"),
+        "{e}"
+    );
 
     // A wall that pushes fluid through itself.
-    let bcs = BoundaryConditions::periodic().with_both(Axis::Y, VelocityBc::Wall { velocity: [0.0, 1.0, 0.0] });
-    assert!(matches!(expect_err(Fluid::new(grid.clone(), bcs, FluidParams::default())), Error::BoundaryCondition { axis: Axis::Y, .. }));
+    let bcs = BoundaryConditions::periodic().with_both(
+        Axis::Y,
+        VelocityBc::Wall {
+            velocity: [0.0, 1.0, 0.0],
+        },
+    );
+    assert!(matches!(
+        expect_err(Fluid::new(grid.clone(), bcs, FluidParams::default())),
+        Error::BoundaryCondition { axis: Axis::Y, .. }
+    ));
 
     // An inflow with nowhere for the fluid to go.
     let bcs = BoundaryConditions::periodic()
-        .with(Axis::X, Side::Low, VelocityBc::Inflow(InflowProfile::Uniform([1.0, 0.0, 0.0])))
+        .with(
+            Axis::X,
+            Side::Low,
+            VelocityBc::Inflow(InflowProfile::Uniform([1.0, 0.0, 0.0])),
+        )
         .with(Axis::X, Side::High, VelocityBc::no_slip());
-    assert!(expect_err(Fluid::new(grid.clone(), bcs, FluidParams::default())).to_string().contains("outflow"));
+    assert!(
+        expect_err(Fluid::new(grid.clone(), bcs, FluidParams::default()))
+            .to_string()
+            .contains("outflow")
+    );
 
     // A mean-flow controller on a bounded axis.
     let bcs = BoundaryConditions::periodic().with_both(Axis::X, VelocityBc::no_slip());
-    let params = FluidParams { mean_flow: Some(ibm::MeanFlowControl { axis: Axis::X, bulk_velocity: 1.0 }), ..Default::default() };
-    assert!(matches!(expect_err(Fluid::new(grid.clone(), bcs, params)), Error::BoundaryCondition { .. }));
+    let params = FluidParams {
+        mean_flow: Some(ibm::MeanFlowControl {
+            axis: Axis::X,
+            bulk_velocity: 1.0,
+        }),
+        ..Default::default()
+    };
+    assert!(matches!(
+        expect_err(Fluid::new(grid.clone(), bcs, params)),
+        Error::BoundaryCondition { .. }
+    ));
 }
 
 #[test]
 fn non_finite_values_stop_the_run_naming_field_step_and_location() {
     let grid = Grid::new([8, 8, 8], 0.1).unwrap();
     let mut f = Fluid::new(grid, BoundaryConditions::periodic(), FluidParams::default()).unwrap();
-    f.set_velocity(|c, x| if c == Axis::Y && (x[0] - 0.35).abs() < 1e-9 && (x[1] - 0.5).abs() < 1e-9 && (x[2] - 0.25).abs() < 1e-9 { f64::NAN } else { 0.0 });
+    f.set_velocity(|c, x| {
+        if c == Axis::Y
+            && (x[0] - 0.35).abs() < 1e-9
+            && (x[1] - 0.5).abs() < 1e-9
+            && (x[2] - 0.25).abs() < 1e-9
+        {
+            f64::NAN
+        } else {
+            0.0
+        }
+    });
     match f.step().unwrap_err() {
-        Error::NonFinite { field, step, index, .. } => {
+        Error::NonFinite {
+            field, step, index, ..
+        } => {
             assert_eq!(field, "v");
             assert_eq!(step, 0);
             assert_eq!(index, [3, 4, 2]);

@@ -26,7 +26,11 @@ pub struct StepBench {
 /// Full RK3 steps of a 3-D periodic n³ box with a Taylor–Green field (Re 1600), timed
 /// after one warm-up step.
 pub fn step(n: usize, steps: usize, implicit: bool) -> ibm::Result<StepBench> {
-    let diffusion = if implicit { Diffusion::CrankNicolson } else { Diffusion::Explicit };
+    let diffusion = if implicit {
+        Diffusion::CrankNicolson
+    } else {
+        Diffusion::Explicit
+    };
     let mut fluid = vortex_3d(n, 1600.0, diffusion, TimeStepControl::default())?;
     fluid.step()?;
     fluid.reset_timings();
@@ -66,14 +70,21 @@ pub struct PoissonBench {
 /// The pressure problems benchmarked: fully periodic, or walls (Neumann) in z.
 pub fn poisson_problem(n: usize, walls: bool) -> Problem {
     let p = LineBc::periodic(LineLocation::Cell);
-    let z = if walls { LineBc::new(LineLocation::Cell, End::Neumann, End::Neumann) } else { p };
+    let z = if walls {
+        LineBc::new(LineLocation::Cell, End::Neumann, End::Neumann)
+    } else {
+        p
+    };
     Problem::new([n; 3], [p, p, z], 1.0 / n as f64).expect("valid problem")
 }
 
 pub fn poisson(n: usize, walls: bool, solves: usize) -> ibm::Result<PoissonBench> {
     let problem = poisson_problem(n, walls);
-    let mut solver = SpectralSolver::new(problem.clone(), Operator::POISSON).map_err(ibm::Error::from)?;
-    let rhs: Vec<f64> = (0..problem.len()).map(|i| ((i * 7919) % 1013) as f64 - 506.0).collect();
+    let mut solver =
+        SpectralSolver::new(problem.clone(), Operator::POISSON).map_err(ibm::Error::from)?;
+    let rhs: Vec<f64> = (0..problem.len())
+        .map(|i| ((i * 7919) % 1013) as f64 - 506.0)
+        .collect();
     let mut work = rhs.clone();
     solver.solve(&mut work)?;
     let mut times = Vec::with_capacity(solves);

@@ -4,7 +4,10 @@
 //! Steady state: every [`CHECK_INTERVAL`] steps the largest change of u or v per unit
 //! time, in units of U²/L, must fall below [`STEADY_TOLERANCE`].
 
-use ibm::{Axis, BoundaryConditions, Diffusion, Fluid, FluidParams, Grid, Side, TimeStepControl, VelocityBc};
+use ibm::{
+    Axis, BoundaryConditions, Diffusion, Fluid, FluidParams, Grid, Side, TimeStepControl,
+    VelocityBc,
+};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -84,22 +87,41 @@ pub fn cavity(n: usize, re: f64, diffusion: Diffusion) -> ibm::Result<Fluid> {
     let bcs = BoundaryConditions::periodic()
         .with_both(Axis::X, VelocityBc::no_slip())
         .with(Axis::Y, Side::Low, VelocityBc::no_slip())
-        .with(Axis::Y, Side::High, VelocityBc::Wall { velocity: [1.0, 0.0, 0.0] });
+        .with(
+            Axis::Y,
+            Side::High,
+            VelocityBc::Wall {
+                velocity: [1.0, 0.0, 0.0],
+            },
+        );
     if !(re > 0.0 && re.is_finite()) {
-        return Err(ibm::Error::InvalidParameter { name: "re", value: re.to_string(), allowed: "Re > 0".into() });
+        return Err(ibm::Error::InvalidParameter {
+            name: "re",
+            value: re.to_string(),
+            allowed: "Re > 0".into(),
+        });
     }
     let params = FluidParams {
         density: 1.0,
         viscosity: 1.0 / re,
         diffusion,
-        time_step: TimeStepControl::Adaptive { cfl: 0.8, fourier: 0.15, max_dt: f64::INFINITY },
+        time_step: TimeStepControl::Adaptive {
+            cfl: 0.8,
+            fourier: 0.15,
+            max_dt: f64::INFINITY,
+        },
         ..Default::default()
     };
     Fluid::new(grid, bcs, params)
 }
 
 /// Run to steady state; `progress` is called at every check with (step, time, residual).
-pub fn run(n: usize, re: f64, diffusion: Diffusion, mut progress: impl FnMut(u64, f64, f64)) -> ibm::Result<CavityReport> {
+pub fn run(
+    n: usize,
+    re: f64,
+    diffusion: Diffusion,
+    mut progress: impl FnMut(u64, f64, f64),
+) -> ibm::Result<CavityReport> {
     let start = Instant::now();
     let mut fluid = cavity(n, re, diffusion)?;
     let mut previous = fluid.velocity().clone();
@@ -112,7 +134,11 @@ pub fn run(n: usize, re: f64, diffusion: Diffusion, mut progress: impl FnMut(u64
             let change = (0..2)
                 .map(|c| {
                     let (a, b) = (&fluid.velocity()[c], &previous[c]);
-                    a.reduce_interior(0.0, |v, [i, j, k]| (v - b.at(i as isize, j as isize, k as isize)).abs(), f64::max)
+                    a.reduce_interior(
+                        0.0,
+                        |v, [i, j, k]| (v - b.at(i as isize, j as isize, k as isize)).abs(),
+                        f64::max,
+                    )
                 })
                 .fold(0.0, f64::max);
             residual = change / (fluid.time() - previous_time);

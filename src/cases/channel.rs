@@ -13,7 +13,10 @@
 //! converges at second order. The bulk velocity of the discrete solution is
 //! `G (H² + 2h²) / (12μ)`.
 
-use ibm::{Axis, BoundaryConditions, Diffusion, Fluid, FluidParams, Grid, Location, MeanFlowControl, TimeStepControl, VelocityBc};
+use ibm::{
+    Axis, BoundaryConditions, Diffusion, Fluid, FluidParams, Grid, Location, MeanFlowControl,
+    TimeStepControl, VelocityBc,
+};
 use serde::Serialize;
 
 #[derive(Clone, Copy, Debug)]
@@ -46,7 +49,13 @@ pub fn run(ny: usize, drive: Drive, diffusion: Diffusion, time: f64) -> ibm::Res
     let bcs = BoundaryConditions::periodic().with_both(Axis::Y, VelocityBc::no_slip());
     let (body_force, mean_flow) = match drive {
         Drive::BodyForce(g) => ([g, 0.0, 0.0], None),
-        Drive::BulkVelocity(u) => ([0.0; 3], Some(MeanFlowControl { axis: Axis::X, bulk_velocity: u })),
+        Drive::BulkVelocity(u) => (
+            [0.0; 3],
+            Some(MeanFlowControl {
+                axis: Axis::X,
+                bulk_velocity: u,
+            }),
+        ),
     };
     let params = FluidParams {
         density: 1.0,
@@ -54,7 +63,11 @@ pub fn run(ny: usize, drive: Drive, diffusion: Diffusion, time: f64) -> ibm::Res
         diffusion,
         body_force,
         mean_flow,
-        time_step: TimeStepControl::Adaptive { cfl: 0.8, fourier: 0.15, max_dt: 0.02 },
+        time_step: TimeStepControl::Adaptive {
+            cfl: 0.8,
+            fourier: 0.15,
+            max_dt: 0.02,
+        },
         ..Default::default()
     };
     let mut fluid = Fluid::new(grid, bcs, params)?;

@@ -6,7 +6,9 @@
 
 use super::observed_orders;
 use ibm::diagnostics::kinetic_energy;
-use ibm::{Axis, BoundaryConditions, Diffusion, Fluid, FluidParams, Grid, Location, TimeStepControl};
+use ibm::{
+    Axis, BoundaryConditions, Diffusion, Fluid, FluidParams, Grid, Location, TimeStepControl,
+};
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -19,7 +21,13 @@ pub const FINAL_TIME: f64 = 1.0;
 pub fn vortex_2d(n: usize, diffusion: Diffusion, time_step: TimeStepControl) -> ibm::Result<Fluid> {
     let h = 2.0 * PI / n as f64;
     let grid = Grid::new([n, n, 1], h)?;
-    let params = FluidParams { density: 1.0, viscosity: NU, diffusion, time_step, ..Default::default() };
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: NU,
+        diffusion,
+        time_step,
+        ..Default::default()
+    };
     let mut fluid = Fluid::new(grid, BoundaryConditions::periodic(), params)?;
     fluid.set_velocity(|c, x| exact_velocity(c, x, 0.0));
     fluid.set_pressure(|x| 0.25 * ((2.0 * x[0]).cos() + (2.0 * x[1]).cos()));
@@ -70,12 +78,23 @@ pub fn spatial_convergence(ns: &[usize]) -> ibm::Result<ConvergenceReport> {
     let cfl = 0.2;
     let mut errors = Vec::new();
     for &n in ns {
-        let control = TimeStepControl::Adaptive { cfl, fourier: 0.15, max_dt: f64::INFINITY };
+        let control = TimeStepControl::Adaptive {
+            cfl,
+            fourier: 0.15,
+            max_dt: f64::INFINITY,
+        };
         let mut fluid = vortex_2d(n, Diffusion::Explicit, control)?;
         fluid.advance_to(FINAL_TIME)?;
         errors.push(l2_error(&fluid, FINAL_TIME));
     }
-    Ok(ConvergenceReport { n: ns.to_vec(), order: observed_orders(ns, &errors), error_l2: errors, final_time: FINAL_TIME, nu: NU, cfl })
+    Ok(ConvergenceReport {
+        n: ns.to_vec(),
+        order: observed_orders(ns, &errors),
+        error_l2: errors,
+        final_time: FINAL_TIME,
+        nu: NU,
+        cfl,
+    })
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -87,7 +106,11 @@ pub struct TemporalReport {
 }
 
 /// Temporal self-convergence on a fixed grid: runs with Δt, Δt/2, Δt/4 against Δt/16.
-pub fn temporal_convergence(n: usize, dt: f64, diffusion: Diffusion) -> ibm::Result<TemporalReport> {
+pub fn temporal_convergence(
+    n: usize,
+    dt: f64,
+    diffusion: Diffusion,
+) -> ibm::Result<TemporalReport> {
     let run = |dt: f64| -> ibm::Result<Fluid> {
         let mut f = vortex_2d(n, diffusion, TimeStepControl::Fixed(dt))?;
         f.advance_to(FINAL_TIME)?;
@@ -101,19 +124,38 @@ pub fn temporal_convergence(n: usize, dt: f64, diffusion: Diffusion) -> ibm::Res
         let mut sum = 0.0;
         for c in 0..2 {
             let (a, b) = (&f.velocity()[c], &reference.velocity()[c]);
-            sum += a.reduce_interior(0.0, |v, [i, j, k]| (v - b.at(i as isize, j as isize, k as isize)).powi(2), |x, y| x + y);
+            sum += a.reduce_interior(
+                0.0,
+                |v, [i, j, k]| (v - b.at(i as isize, j as isize, k as isize)).powi(2),
+                |x, y| x + y,
+            );
         }
         errors.push((sum / (2 * f.grid().cells()) as f64).sqrt());
     }
     let order = errors.windows(2).map(|e| (e[0] / e[1]).log2()).collect();
-    Ok(TemporalReport { dt: dts.to_vec(), error_l2: errors, order })
+    Ok(TemporalReport {
+        dt: dts.to_vec(),
+        error_l2: errors,
+        order,
+    })
 }
 
 /// 3-D decaying Taylor–Green vortex in a periodic (2π)³ box at Reynolds number `re`
 /// (= 1/ν with unit velocity and length): u = sin x cos y cos z, v = −cos x sin y cos z.
-pub fn vortex_3d(n: usize, re: f64, diffusion: Diffusion, time_step: TimeStepControl) -> ibm::Result<Fluid> {
+pub fn vortex_3d(
+    n: usize,
+    re: f64,
+    diffusion: Diffusion,
+    time_step: TimeStepControl,
+) -> ibm::Result<Fluid> {
     let grid = Grid::new([n; 3], 2.0 * PI / n as f64)?;
-    let params = FluidParams { density: 1.0, viscosity: 1.0 / re, diffusion, time_step, ..Default::default() };
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: 1.0 / re,
+        diffusion,
+        time_step,
+        ..Default::default()
+    };
     let mut fluid = Fluid::new(grid, BoundaryConditions::periodic(), params)?;
     fluid.set_velocity(|c, x| match c {
         Axis::X => x[0].sin() * x[1].cos() * x[2].cos(),

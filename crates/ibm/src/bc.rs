@@ -65,7 +65,9 @@ pub enum VelocityBc {
     Periodic,
     /// No-slip wall, optionally moving tangentially with `velocity` (m/s); the
     /// component normal to the wall must be zero.
-    Wall { velocity: [f64; 3] },
+    Wall {
+        velocity: [f64; 3],
+    },
     FreeSlip,
     Inflow(InflowProfile),
     ConvectiveOutflow,
@@ -129,7 +131,8 @@ impl BoundaryConditions {
 
     /// Set both faces of an axis.
     pub fn with_both(self, axis: Axis, bc: VelocityBc) -> Self {
-        self.with(axis, Side::Low, bc.clone()).with(axis, Side::High, bc)
+        self.with(axis, Side::Low, bc.clone())
+            .with(axis, Side::High, bc)
     }
 
     pub fn face(&self, axis: Axis, side: Side) -> &VelocityBc {
@@ -161,7 +164,11 @@ impl BoundaryConditions {
             match (lo, hi) {
                 (VelocityBc::Periodic, VelocityBc::Periodic) => continue,
                 (VelocityBc::Periodic, other) | (other, VelocityBc::Periodic) => {
-                    let side = if matches!(lo, VelocityBc::Periodic) { Side::High } else { Side::Low };
+                    let side = if matches!(lo, VelocityBc::Periodic) {
+                        Side::High
+                    } else {
+                        Side::Low
+                    };
                     return Err(err(
                         axis,
                         side,
@@ -222,7 +229,8 @@ impl BoundaryConditions {
             return Err(err(
                 axis,
                 side,
-                "an inflow needs a convective outflow on some other face to carry its flux out".into(),
+                "an inflow needs a convective outflow on some other face to carry its flux out"
+                    .into(),
             ));
         }
         Ok(())
@@ -241,7 +249,11 @@ impl BoundaryConditions {
     /// implicit (Helmholtz) solve of its increment.
     pub fn velocity_line(&self, component: Axis, axis: Axis) -> LineBc {
         if self.is_periodic(axis) {
-            let loc = if component == axis { LineLocation::Face } else { LineLocation::Cell };
+            let loc = if component == axis {
+                LineLocation::Face
+            } else {
+                LineLocation::Cell
+            };
             return LineBc::periodic(loc);
         }
         if component == axis {
@@ -332,7 +344,14 @@ impl BoundaryConditions {
                 fill_periodic(field, axis);
             } else {
                 for side in Side::BOTH {
-                    fill_tangential(grid, field, Location::Centre, axis, side, &Tangential::Neumann);
+                    fill_tangential(
+                        grid,
+                        field,
+                        Location::Centre,
+                        axis,
+                        side,
+                        &Tangential::Neumann,
+                    );
                 }
             }
         }
@@ -343,7 +362,12 @@ impl BoundaryConditions {
 pub fn face_points(grid: &Grid, axis: Axis, side: Side) -> impl Iterator<Item = [f64; 3]> + '_ {
     let a = axis.index();
     let (b, c) = ((a + 1) % 3, (a + 2) % 3);
-    let coord = grid.origin[a] + if side == Side::Low { 0.0 } else { grid.lengths()[a] };
+    let coord = grid.origin[a]
+        + if side == Side::Low {
+            0.0
+        } else {
+            grid.lengths()[a]
+        };
     (0..grid.n[c]).flat_map(move |q| {
         (0..grid.n[b]).map(move |p| {
             let mut x = [0.0; 3];
@@ -364,7 +388,13 @@ const PARALLEL_FILL_MIN_LEN: usize = 1 << 17;
 /// and y lie inside each k-plane, so planes are processed in parallel with offsets
 /// relative to the plane; slabs normal to z are plane copies, done serially on the whole
 /// array.
-fn for_slab_pair(field: &mut Field, axis: Axis, dst: isize, src: isize, f: impl Fn(&mut [f64], usize, usize, [isize; 3]) + Sync) {
+fn for_slab_pair(
+    field: &mut Field,
+    axis: Axis,
+    dst: isize,
+    src: isize,
+    f: impl Fn(&mut [f64], usize, usize, [isize; 3]) + Sync,
+) {
     use rayon::prelude::*;
     let a = axis.index();
     let g = field.ghost() as isize;
@@ -379,23 +409,41 @@ fn for_slab_pair(field: &mut Field, axis: Axis, dst: isize, src: isize, f: impl 
             idx[2] = k;
             let base = (idx[0] + g) * s[0] + (idx[1] + g) * s[1];
             idx[a] = dst;
-            f(plane, (base + dst * s[a]) as usize, (base + src * s[a]) as usize, idx);
+            f(
+                plane,
+                (base + dst * s[a]) as usize,
+                (base + src * s[a]) as usize,
+                idx,
+            );
         }
     };
     if a < 2 {
         let plane_len = s[2] as usize;
         // Small fields: a rayon round trip costs more than the copy.
         if field_len > PARALLEL_FILL_MIN_LEN {
-            field.data_mut().par_chunks_mut(plane_len).enumerate().for_each(|(kk, plane)| lines(plane, kk as isize - g));
+            field
+                .data_mut()
+                .par_chunks_mut(plane_len)
+                .enumerate()
+                .for_each(|(kk, plane)| lines(plane, kk as isize - g));
         } else {
-            field.data_mut().chunks_mut(plane_len).enumerate().for_each(|(kk, plane)| lines(plane, kk as isize - g));
+            field
+                .data_mut()
+                .chunks_mut(plane_len)
+                .enumerate()
+                .for_each(|(kk, plane)| lines(plane, kk as isize - g));
         }
     } else {
         let data = field.data_mut();
         for j in -g..n[1] + g {
             for i in -g..n[0] + g {
                 let base = (i + g) * s[0] + (j + g) * s[1];
-                f(data, (base + (dst + g) * s[2]) as usize, (base + (src + g) * s[2]) as usize, [i, j, dst]);
+                f(
+                    data,
+                    (base + (dst + g) * s[2]) as usize,
+                    (base + (src + g) * s[2]) as usize,
+                    [i, j, dst],
+                );
             }
         }
     }
@@ -405,33 +453,64 @@ fn fill_periodic(field: &mut Field, axis: Axis) {
     let n = field.n()[axis.index()] as isize;
     let g = field.ghost() as isize;
     for m in 1..=g {
-        for_slab_pair(field, axis, -m, (n - m).rem_euclid(n), |d, o, src, _| d[o] = d[src]);
-        for_slab_pair(field, axis, n - 1 + m, (m - 1).rem_euclid(n), |d, o, src, _| d[o] = d[src]);
+        for_slab_pair(field, axis, -m, (n - m).rem_euclid(n), |d, o, src, _| {
+            d[o] = d[src]
+        });
+        for_slab_pair(
+            field,
+            axis,
+            n - 1 + m,
+            (m - 1).rem_euclid(n),
+            |d, o, src, _| d[o] = d[src],
+        );
     }
 }
 
-fn fill_tangential(grid: &Grid, field: &mut Field, location: Location, axis: Axis, side: Side, rule: &Tangential) {
+fn fill_tangential(
+    grid: &Grid,
+    field: &mut Field,
+    location: Location,
+    axis: Axis,
+    side: Side,
+    rule: &Tangential,
+) {
     let n = field.n()[axis.index()] as isize;
     let g = field.ghost() as isize;
     let a = axis.index();
-    let face = grid.origin[a] + if side == Side::Low { 0.0 } else { n as f64 * grid.h };
+    let face = grid.origin[a]
+        + if side == Side::Low {
+            0.0
+        } else {
+            n as f64 * grid.h
+        };
     for m in 1..=g {
         let (ghost, mirror) = match side {
             Side::Low => (-m, m - 1),
             Side::High => (n - 1 + m, n - m),
         };
         match rule {
-            Tangential::Neumann => for_slab_pair(field, axis, ghost, mirror, |d, o, src, _| d[o] = d[src]),
-            Tangential::Dirichlet(value) => for_slab_pair(field, axis, ghost, mirror, |d, o, src, idx| {
-                let mut x = grid.position(location, idx[0], idx[1], idx[2]);
-                x[a] = face;
-                d[o] = 2.0 * value(x) - d[src];
-            }),
+            Tangential::Neumann => {
+                for_slab_pair(field, axis, ghost, mirror, |d, o, src, _| d[o] = d[src])
+            }
+            Tangential::Dirichlet(value) => {
+                for_slab_pair(field, axis, ghost, mirror, |d, o, src, idx| {
+                    let mut x = grid.position(location, idx[0], idx[1], idx[2]);
+                    x[a] = face;
+                    d[o] = 2.0 * value(x) - d[src];
+                })
+            }
         }
     }
 }
 
-fn fill_normal(grid: &Grid, field: &mut Field, location: Location, axis: Axis, side: Side, rule: &Normal) {
+fn fill_normal(
+    grid: &Grid,
+    field: &mut Field,
+    location: Location,
+    axis: Axis,
+    side: Side,
+    rule: &Normal,
+) {
     let n = field.n()[axis.index()] as isize;
     let g = field.ghost() as isize;
     let boundary = if side == Side::Low { -1 } else { n - 1 };

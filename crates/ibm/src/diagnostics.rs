@@ -8,7 +8,9 @@ use rayon::prelude::*;
 pub fn max_divergence(vel: &[Field; 3], grid: &Grid) -> f64 {
     let mut div = vec![0.0; grid.cells()];
     crate::ops::divergence(vel, grid.h, 1.0, &mut div);
-    div.par_iter().fold(|| 0.0f64, |m, v| m.max(v.abs())).reduce(|| 0.0, f64::max)
+    div.par_iter()
+        .fold(|| 0.0f64, |m, v| m.max(v.abs()))
+        .reduce(|| 0.0, f64::max)
 }
 
 /// `max|∇·u| h / max|u|`: the divergence relative to the velocity gradients the grid
@@ -23,7 +25,11 @@ pub fn scaled_divergence(vel: &[Field; 3], grid: &Grid) -> f64 {
 
 /// Kinetic energy per unit density, ½ Σ |u|² h³ (m⁵/s²), over the stored faces.
 pub fn kinetic_energy(vel: &[Field; 3], grid: &Grid) -> f64 {
-    0.5 * grid.h.powi(3) * vel.iter().map(|f| f.reduce_interior(0.0, |v, _| v * v, |a, b| a + b)).sum::<f64>()
+    0.5 * grid.h.powi(3)
+        * vel
+            .iter()
+            .map(|f| f.reduce_interior(0.0, |v, _| v * v, |a, b| a + b))
+            .sum::<f64>()
 }
 
 /// `max (|u| + |v| + |w|) / h` (1/s): the convective rate in the CFL number `Δt · rate`.

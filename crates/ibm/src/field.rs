@@ -42,9 +42,18 @@ impl Field {
     #[inline(always)]
     pub fn idx(&self, i: isize, j: isize, k: isize) -> usize {
         let g = self.ghost as isize;
-        debug_assert!(i >= -g && i < self.n[0] as isize + g, "i = {i} out of range");
-        debug_assert!(j >= -g && j < self.n[1] as isize + g, "j = {j} out of range");
-        debug_assert!(k >= -g && k < self.n[2] as isize + g, "k = {k} out of range");
+        debug_assert!(
+            i >= -g && i < self.n[0] as isize + g,
+            "i = {i} out of range"
+        );
+        debug_assert!(
+            j >= -g && j < self.n[1] as isize + g,
+            "j = {j} out of range"
+        );
+        debug_assert!(
+            k >= -g && k < self.n[2] as isize + g,
+            "k = {k} out of range"
+        );
         ((i + g) + (j + g) * self.stride[1] as isize + (k + g) * self.stride[2] as isize) as usize
     }
 
@@ -74,7 +83,9 @@ impl Field {
         let sz = self.stride[2];
         let g = self.ghost;
         let nz = self.n[2];
-        self.data[g * sz..(g + nz) * sz].par_chunks_mut(sz).enumerate()
+        self.data[g * sz..(g + nz) * sz]
+            .par_chunks_mut(sz)
+            .enumerate()
     }
 
     /// Offset inside a plane of `(i, j)`.
@@ -155,7 +166,13 @@ impl Field {
             None,
             |v, idx| (!v.is_finite()).then_some((idx, v)),
             |a: Option<([usize; 3], f64)>, b| match (a, b) {
-                (Some(x), Some(y)) => Some(if (x.0[2], x.0[1], x.0[0]) <= (y.0[2], y.0[1], y.0[0]) { x } else { y }),
+                (Some(x), Some(y)) => {
+                    Some(if (x.0[2], x.0[1], x.0[0]) <= (y.0[2], y.0[1], y.0[0]) {
+                        x
+                    } else {
+                        y
+                    })
+                }
                 (x, None) => x,
                 (None, y) => y,
             },

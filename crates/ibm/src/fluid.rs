@@ -33,9 +33,21 @@ pub struct RkStage {
 
 /// (γ, ζ, α) of Wray's / Rai & Moin's low-storage RK3.
 pub const RK3: [RkStage; 3] = [
-    RkStage { gamma: 8.0 / 15.0, zeta: 0.0, alpha: 4.0 / 15.0 },
-    RkStage { gamma: 5.0 / 12.0, zeta: -17.0 / 60.0, alpha: 1.0 / 15.0 },
-    RkStage { gamma: 3.0 / 4.0, zeta: -5.0 / 12.0, alpha: 1.0 / 6.0 },
+    RkStage {
+        gamma: 8.0 / 15.0,
+        zeta: 0.0,
+        alpha: 4.0 / 15.0,
+    },
+    RkStage {
+        gamma: 5.0 / 12.0,
+        zeta: -17.0 / 60.0,
+        alpha: 1.0 / 15.0,
+    },
+    RkStage {
+        gamma: 3.0 / 4.0,
+        zeta: -5.0 / 12.0,
+        alpha: 1.0 / 6.0,
+    },
 ];
 
 /// Imaginary-axis stability bound of RK3 (central advection): CFL = Δt Σ|u_i|/h ≤ √3.
@@ -65,7 +77,11 @@ pub enum TimeStepControl {
 
 impl Default for TimeStepControl {
     fn default() -> Self {
-        TimeStepControl::Adaptive { cfl: 0.8, fourier: 0.15, max_dt: f64::INFINITY }
+        TimeStepControl::Adaptive {
+            cfl: 0.8,
+            fourier: 0.15,
+            max_dt: f64::INFINITY,
+        }
     }
 }
 
@@ -116,15 +132,29 @@ impl FluidParams {
             return Err(invalid("viscosity", self.viscosity, "μ > 0 Pa·s, finite"));
         }
         if self.body_force.iter().any(|f| !f.is_finite()) {
-            return Err(invalid("body_force", format!("{:?}", self.body_force), "finite N/m³"));
+            return Err(invalid(
+                "body_force",
+                format!("{:?}", self.body_force),
+                "finite N/m³",
+            ));
         }
         let fourier_limit = fourier_limit(grid);
         match self.time_step {
-            TimeStepControl::Adaptive { cfl, fourier, max_dt } => {
+            TimeStepControl::Adaptive {
+                cfl,
+                fourier,
+                max_dt,
+            } => {
                 if !(cfl > 0.0 && cfl <= CFL_LIMIT) {
-                    return Err(invalid("cfl", cfl, format!("0 < CFL ≤ √3 = {CFL_LIMIT:.4} (RK3 stability)")));
+                    return Err(invalid(
+                        "cfl",
+                        cfl,
+                        format!("0 < CFL ≤ √3 = {CFL_LIMIT:.4} (RK3 stability)"),
+                    ));
                 }
-                if self.diffusion == Diffusion::Explicit && !(fourier > 0.0 && fourier <= fourier_limit) {
+                if self.diffusion == Diffusion::Explicit
+                    && !(fourier > 0.0 && fourier <= fourier_limit)
+                {
                     return Err(invalid(
                         "fourier",
                         fourier,
@@ -232,9 +262,17 @@ impl Fluid {
                     let lines = Axis::ALL.map(|a| bcs.velocity_line(c, a));
                     let problem = Problem::new(grid.n, lines, grid.h)?;
                     let len = problem.len();
-                    solvers.push((SpectralSolver::new(problem, Operator::helmholtz(1.0))?, vec![0.0; len]));
+                    solvers.push((
+                        SpectralSolver::new(problem, Operator::helmholtz(1.0))?,
+                        vec![0.0; len],
+                    ));
                 }
-                Some(solvers.try_into().map_err(|_| ()).expect("three components"))
+                Some(
+                    solvers
+                        .try_into()
+                        .map_err(|_| ())
+                        .expect("three components"),
+                )
             }
         };
         let zeros = || [0, 1, 2].map(|_| Field::zeros(&grid));
@@ -309,7 +347,8 @@ impl Fluid {
     pub fn set_velocity(&mut self, f: impl Fn(Axis, [f64; 3]) -> f64 + Sync) {
         for c in Axis::ALL {
             let grid = &self.grid;
-            self.velocity[c.index()].set_interior(|i, j, k| f(c, grid.position(Location::Face(c), i, j, k)));
+            self.velocity[c.index()]
+                .set_interior(|i, j, k| f(c, grid.position(Location::Face(c), i, j, k)));
         }
         if self.components == 2 {
             self.velocity[2].fill(0.0);
@@ -320,7 +359,8 @@ impl Fluid {
     /// Set the pressure (Pa) from a function of the cell-centre position.
     pub fn set_pressure(&mut self, f: impl Fn([f64; 3]) -> f64 + Sync) {
         let grid = &self.grid;
-        self.pressure.set_interior(|i, j, k| f(grid.position(Location::Centre, i, j, k)));
+        self.pressure
+            .set_interior(|i, j, k| f(grid.position(Location::Centre, i, j, k)));
         self.bcs.fill_scalar_ghosts(&self.grid, &mut self.pressure);
     }
 
@@ -410,7 +450,10 @@ impl Fluid {
                 stage_dt: 2.0 * rk.alpha * dt,
                 laplacian_dt: if explicit { 0.0 } else { 2.0 * rk.alpha * dt },
             },
-            ExplicitTerms { advection: self.params.advection, diffusion: explicit },
+            ExplicitTerms {
+                advection: self.params.advection,
+                diffusion: explicit,
+            },
         );
     }
 
@@ -432,7 +475,13 @@ impl Fluid {
             let points = face_indices(&self.grid, axis);
             let mean_out: f64 = points
                 .clone()
-                .map(|idx| sign * now.at(at(idx, c, boundary)[0], at(idx, c, boundary)[1], at(idx, c, boundary)[2]))
+                .map(|idx| {
+                    sign * now.at(
+                        at(idx, c, boundary)[0],
+                        at(idx, c, boundary)[1],
+                        at(idx, c, boundary)[2],
+                    )
+                })
                 .sum::<f64>()
                 / points.clone().count() as f64;
             let speed = mean_out.max(0.0);
@@ -464,7 +513,11 @@ impl Fluid {
     fn solve_viscous_implicitly(&mut self, alpha_dt: f64) -> Result<()> {
         let a = alpha_dt * self.params.kinematic_viscosity();
         let h2 = self.grid.h * self.grid.h;
-        let solvers = self.work.helmholtz.as_mut().expect("allocated for Crank–Nicolson");
+        let solvers = self
+            .work
+            .helmholtz
+            .as_mut()
+            .expect("allocated for Crank–Nicolson");
         for (c, (solver, rhs)) in solvers.iter_mut().enumerate().take(self.components) {
             let shape = solver.problem().shape;
             let star = &mut self.work.velocity_star[c];
@@ -483,7 +536,12 @@ impl Fluid {
 
     fn solve_pressure_correction(&mut self, stage_dt: f64) -> Result<f64> {
         let rho = self.params.density;
-        ops::divergence(&self.work.velocity_star, self.grid.h, rho / stage_dt, &mut self.work.poisson_rhs);
+        ops::divergence(
+            &self.work.velocity_star,
+            self.grid.h,
+            rho / stage_dt,
+            &mut self.work.poisson_rhs,
+        );
         let info = self.pressure_solver.solve(&mut self.work.poisson_rhs)?;
         scatter_sum_from_zero(&self.work.poisson_rhs, &mut self.work.phi);
         self.bcs.fill_scalar_ghosts(&self.grid, &mut self.work.phi);
@@ -511,19 +569,26 @@ impl Fluid {
 
     fn hold_mean_flow(&mut self, stage_dt: f64) {
         if let Some(mf) = self.params.mean_flow {
-            mf.apply(&mut self.mean_flow, &mut self.velocity[mf.axis.index()], self.params.density, stage_dt);
+            mf.apply(
+                &mut self.mean_flow,
+                &mut self.velocity[mf.axis.index()],
+                self.params.density,
+                stage_dt,
+            );
         }
     }
 
     fn fill_star_ghosts(&mut self) {
         for c in Axis::ALL.into_iter().take(self.components) {
-            self.bcs.fill_velocity_ghosts(&self.grid, c, &mut self.work.velocity_star[c.index()]);
+            self.bcs
+                .fill_velocity_ghosts(&self.grid, c, &mut self.work.velocity_star[c.index()]);
         }
     }
 
     fn fill_ghosts(&mut self) {
         for c in Axis::ALL.into_iter().take(self.components) {
-            self.bcs.fill_velocity_ghosts(&self.grid, c, &mut self.velocity[c.index()]);
+            self.bcs
+                .fill_velocity_ghosts(&self.grid, c, &mut self.velocity[c.index()]);
         }
         self.bcs.fill_scalar_ghosts(&self.grid, &mut self.pressure);
     }
@@ -541,7 +606,11 @@ impl Fluid {
         let explicit = self.params.diffusion == Diffusion::Explicit;
         let fourier_max = fourier_limit(&self.grid);
         let dt = match self.params.time_step {
-            TimeStepControl::Adaptive { cfl, fourier, max_dt } => {
+            TimeStepControl::Adaptive {
+                cfl,
+                fourier,
+                max_dt,
+            } => {
                 let mut dt = max_dt;
                 if rate > 0.0 {
                     dt = dt.min(cfl / rate);
@@ -659,14 +728,17 @@ fn inflow_flux(grid: &Grid, bcs: &BoundaryConditions) -> f64 {
 /// `dense = star − now` over the block `[0, shape)`.
 fn gather_difference(star: &Field, now: &Field, shape: [usize; 3], dense: &mut [f64]) {
     let (sd, nd) = (star.data(), now.data());
-    dense.par_chunks_mut(shape[0] * shape[1]).enumerate().for_each(|(k, plane)| {
-        for j in 0..shape[1] {
-            let row = star.idx(0, j as isize, k as isize);
-            for i in 0..shape[0] {
-                plane[i + shape[0] * j] = sd[row + i] - nd[row + i];
+    dense
+        .par_chunks_mut(shape[0] * shape[1])
+        .enumerate()
+        .for_each(|(k, plane)| {
+            for j in 0..shape[1] {
+                let row = star.idx(0, j as isize, k as isize);
+                for i in 0..shape[0] {
+                    plane[i + shape[0] * j] = sd[row + i] - nd[row + i];
+                }
             }
-        }
-    });
+        });
 }
 
 /// `star = now + dense` over the block `[0, shape)`.
@@ -675,15 +747,17 @@ fn scatter_sum(now: &Field, dense: &[f64], shape: [usize; 3], star: &mut Field) 
     let sy = star.stride()[1];
     let nd = now.data();
     let sz = now.stride()[2];
-    star.interior_planes_mut().take(shape[2]).for_each(|(k, plane)| {
-        for j in 0..shape[1] {
-            let po = g + (j + g) * sy;
-            let o = (k + g) * sz + po;
-            for i in 0..shape[0] {
-                plane[po + i] = nd[o + i] + dense[i + shape[0] * (j + shape[1] * k)];
+    star.interior_planes_mut()
+        .take(shape[2])
+        .for_each(|(k, plane)| {
+            for j in 0..shape[1] {
+                let po = g + (j + g) * sy;
+                let o = (k + g) * sz + po;
+                for i in 0..shape[0] {
+                    plane[po + i] = nd[o + i] + dense[i + shape[0] * (j + shape[1] * k)];
+                }
             }
-        }
-    });
+        });
 }
 
 /// Copy a dense interior array into a field (ghosts untouched).
@@ -702,7 +776,14 @@ fn scatter_sum_from_zero(dense: &[f64], field: &mut Field) {
 /// For the face-located component `c` on a bounded axis: the known boundary increments
 /// `u*_b − uⁿ_b` at both boundary faces enter the right-hand side of the adjacent unknown
 /// with weight `coef = αΔtν/h²`.
-fn add_boundary_increment(star: &Field, now: &Field, c: usize, shape: [usize; 3], coef: f64, rhs: &mut [f64]) {
+fn add_boundary_increment(
+    star: &Field,
+    now: &Field,
+    c: usize,
+    shape: [usize; 3],
+    coef: f64,
+    rhs: &mut [f64],
+) {
     let n = star.n()[c] as isize;
     let (b, d) = ((c + 1) % 3, (c + 2) % 3);
     for q in 0..shape[d] {

@@ -32,7 +32,11 @@ pub struct MeanFlowState {
 impl MeanFlowControl {
     pub(crate) fn validate(&self, axis_periodic: bool) -> Result<()> {
         if !self.bulk_velocity.is_finite() {
-            return Err(invalid("mean_flow.bulk_velocity", self.bulk_velocity, "a finite velocity in m/s"));
+            return Err(invalid(
+                "mean_flow.bulk_velocity",
+                self.bulk_velocity,
+                "a finite velocity in m/s",
+            ));
         }
         if !axis_periodic {
             return Err(Error::BoundaryCondition {
@@ -45,7 +49,13 @@ impl MeanFlowControl {
     }
 
     /// Correct `u` (the component along the axis) and update the force.
-    pub(crate) fn apply(&self, state: &mut MeanFlowState, u: &mut Field, density: f64, stage_dt: f64) {
+    pub(crate) fn apply(
+        &self,
+        state: &mut MeanFlowState,
+        u: &mut Field,
+        density: f64,
+        stage_dt: f64,
+    ) {
         let n = u.n();
         let bulk = u.sum() / (n[0] * n[1] * n[2]) as f64;
         let shift = self.bulk_velocity - bulk;

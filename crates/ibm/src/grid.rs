@@ -91,7 +91,10 @@ impl Grid {
         }
         let mut grid = Grid::new(n, 1.0)?;
         let h = [0, 1, 2].map(|a| lengths[a] / n[a] as f64);
-        let spread = (h[0] - h[1]).abs().max((h[1] - h[2]).abs()).max((h[0] - h[2]).abs());
+        let spread = (h[0] - h[1])
+            .abs()
+            .max((h[1] - h[2]).abs())
+            .max((h[0] - h[2]).abs());
         if spread > 1e-10 * h[0] {
             return Err(Error::UnequalSpacing {
                 hx: h[0],

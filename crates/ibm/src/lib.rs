@@ -21,5 +21,5 @@ pub use error::{Error, Result};
 pub use field::Field;
 pub use fluid::{Diffusion, Fluid, FluidParams, StepInfo, TimeStepControl, Timings};
 pub use forcing::MeanFlowControl;
-pub use poisson::PoissonBackend;
 pub use grid::{Axis, Grid, Location, Side};
+pub use poisson::PoissonBackend;

@@ -89,18 +89,25 @@ pub fn predict(
         .zip(h1.interior_planes_mut())
         .zip(h2.interior_planes_mut())
         .for_each_init(
-            || RowScratch { h: vec![0.0; nx], lap: vec![0.0; nx] },
+            || RowScratch {
+                h: vec![0.0; nx],
+                lap: vec![0.0; nx],
+            },
             |rs, ((((((k, su), (_, sv)), (_, sw)), (_, hu)), (_, hv)), (_, hw))| {
                 let mut outputs: [(&mut [f64], &mut [f64]); 3] = [(su, hu), (sv, hv), (sw, hw)];
                 for j in 0..ny {
                     let po = g + (j + g) * sy;
                     let base = (k + g) * sz + po;
-                    for (comp, (star_plane, hold_plane)) in outputs.iter_mut().enumerate().take(c.components) {
+                    for (comp, (star_plane, hold_plane)) in
+                        outputs.iter_mut().enumerate().take(c.components)
+                    {
                         let hnew = &mut rs.h[..];
                         hnew.fill(0.0);
                         if terms.advection {
                             for dir in 0..c.components {
-                                subtract_flux_divergence(&data, comp, dir, strides, base, inv_h, hnew);
+                                subtract_flux_divergence(
+                                    &data, comp, dir, strides, base, inv_h, hnew,
+                                );
                             }
                         }
                         if need_laplacian {
@@ -132,7 +139,15 @@ pub fn predict(
 
 /// `h −= [F⁺ − F⁻] / h` for component `c` and direction `d` (module documentation).
 #[inline(always)]
-fn subtract_flux_divergence(data: &[&[f64]; 3], c: usize, d: usize, s: [isize; 3], base: usize, inv_h: f64, h: &mut [f64]) {
+fn subtract_flux_divergence(
+    data: &[&[f64]; 3],
+    c: usize,
+    d: usize,
+    s: [isize; 3],
+    base: usize,
+    inv_h: f64,
+    h: &mut [f64],
+) {
     let n = h.len();
     let (sc, sd) = (s[c], s[d]);
     let uc0 = row(data[c], base, 0, n);
@@ -169,23 +184,32 @@ pub fn divergence(vel: &[Field; 3], h: f64, scale: f64, out: &mut [f64]) {
     let [_, sy, sz] = vel[0].stride();
     let (ud, vd, wd) = (vel[0].data(), vel[1].data(), vel[2].data());
     let f = scale / h;
-    out.par_chunks_mut(nx * ny).enumerate().for_each(|(k, plane)| {
-        for j in 0..ny {
-            let base = vel[0].idx(0, j as isize, k as isize);
-            let (u0, uw) = (row(ud, base, 0, nx), row(ud, base, -1, nx));
-            let (v0, vs) = (row(vd, base, 0, nx), row(vd, base, -(sy as isize), nx));
-            let (w0, wb) = (row(wd, base, 0, nx), row(wd, base, -(sz as isize), nx));
-            let out = &mut plane[j * nx..(j + 1) * nx];
-            for i in 0..nx {
-                out[i] = f * (u0[i] - uw[i] + v0[i] - vs[i] + w0[i] - wb[i]);
+    out.par_chunks_mut(nx * ny)
+        .enumerate()
+        .for_each(|(k, plane)| {
+            for j in 0..ny {
+                let base = vel[0].idx(0, j as isize, k as isize);
+                let (u0, uw) = (row(ud, base, 0, nx), row(ud, base, -1, nx));
+                let (v0, vs) = (row(vd, base, 0, nx), row(vd, base, -(sy as isize), nx));
+                let (w0, wb) = (row(wd, base, 0, nx), row(wd, base, -(sz as isize), nx));
+                let out = &mut plane[j * nx..(j + 1) * nx];
+                for i in 0..nx {
+                    out[i] = f * (u0[i] - uw[i] + v0[i] - vs[i] + w0[i] - wb[i]);
+                }
             }
-        }
-    });
+        });
 }
 
 /// `u = u* − coef ∇φ` on every stored face `0..n` of each component (on a bounded
 /// axis the last one is the boundary face, where the Neumann ghost of φ makes ∇φ = 0).
-pub fn project(star: &[Field; 3], phi: &Field, h: f64, coef: f64, vel: &mut [Field; 3], components: usize) {
+pub fn project(
+    star: &[Field; 3],
+    phi: &Field,
+    h: f64,
+    coef: f64,
+    vel: &mut [Field; 3],
+    components: usize,
+) {
     let [nx, ny, _] = phi.n();
     let g = phi.ghost();
     let [_, sy, sz] = phi.stride();
@@ -198,7 +222,11 @@ pub fn project(star: &[Field; 3], phi: &Field, h: f64, coef: f64, vel: &mut [Fie
             for j in 0..ny {
                 let po = g + (j + g) * sy;
                 let base = (k + g) * sz + po;
-                let (s0, p0, pn) = (row(sd, base, 0, nx), row(pd, base, 0, nx), row(pd, base, step, nx));
+                let (s0, p0, pn) = (
+                    row(sd, base, 0, nx),
+                    row(pd, base, 0, nx),
+                    row(pd, base, step, nx),
+                );
                 let out = &mut plane[po..po + nx];
                 for i in 0..nx {
                     out[i] = s0[i] - f * (pn[i] - p0[i]);

@@ -21,12 +21,17 @@ fn line_bcs() -> Vec<LineBc> {
 
 /// A deterministic, non-smooth right-hand side.
 fn rhs(len: usize) -> Vec<f64> {
-    (0..len).map(|i| ((i * 7919 + 13) % 1009) as f64 / 1009.0 - 0.5).collect()
+    (0..len)
+        .map(|i| ((i * 7919 + 13) % 1009) as f64 / 1009.0 - 0.5)
+        .collect()
 }
 
 fn max_rel_diff(a: &[f64], b: &[f64]) -> f64 {
     let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+    a.iter()
+        .zip(b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()))
+        / scale
 }
 
 /// Every combination of the six line kinds in x, y and z on a 16³ grid, for the Poisson
@@ -45,15 +50,27 @@ fn spectral_matches_direct_for_every_bc_combination() {
                     let f = rhs(problem.len());
                     let mut spectral = f.clone();
                     let mut direct = f.clone();
-                    let si = SpectralSolver::new(problem.clone(), op).unwrap().solve(&mut spectral).unwrap();
-                    let di = DirectSolver::new(problem.clone(), op).unwrap().solve(&mut direct).unwrap();
+                    let si = SpectralSolver::new(problem.clone(), op)
+                        .unwrap()
+                        .solve(&mut spectral)
+                        .unwrap();
+                    let di = DirectSolver::new(problem.clone(), op)
+                        .unwrap()
+                        .solve(&mut direct)
+                        .unwrap();
                     assert_eq!(si.zero_mean_gauge, di.zero_mean_gauge);
                     if si.zero_mean_gauge {
-                        assert!((si.rhs_mean - di.rhs_mean).abs() < 1e-12, "{bx:?} {by:?} {bz:?}");
+                        assert!(
+                            (si.rhs_mean - di.rhs_mean).abs() < 1e-12,
+                            "{bx:?} {by:?} {bz:?}"
+                        );
                     }
                     let err = max_rel_diff(&spectral, &direct);
                     worst = worst.max(err);
-                    assert!(err <= 1e-10, "{bx:?} {by:?} {bz:?} {op:?}: relative difference {err:e}");
+                    assert!(
+                        err <= 1e-10,
+                        "{bx:?} {by:?} {bz:?} {op:?}: relative difference {err:e}"
+                    );
                     cases += 1;
                 }
             }
@@ -69,11 +86,22 @@ fn spectral_matches_direct_on_odd_and_flat_grids() {
     let h = 1.0;
     for shape in [[7, 5, 3], [9, 6, 1], [1, 8, 5], [12, 1, 1]] {
         for bx in line_bcs() {
-            for bz in [LineBc::periodic(LineLocation::Cell), LineBc::new(LineLocation::Cell, End::Neumann, End::Dirichlet)] {
+            for bz in [
+                LineBc::periodic(LineLocation::Cell),
+                LineBc::new(LineLocation::Cell, End::Neumann, End::Dirichlet),
+            ] {
                 let by = LineBc::new(LineLocation::Cell, End::Neumann, End::Neumann);
                 let cells = [shape[0] + 1, shape[1], shape[2]];
                 let Ok(problem) = Problem::new(
-                    [if bx.location == LineLocation::Face { cells[0] } else { shape[0] }, shape[1], shape[2]],
+                    [
+                        if bx.location == LineLocation::Face {
+                            cells[0]
+                        } else {
+                            shape[0]
+                        },
+                        shape[1],
+                        shape[2],
+                    ],
                     [bx, by, bz],
                     h,
                 ) else {
@@ -81,8 +109,14 @@ fn spectral_matches_direct_on_odd_and_flat_grids() {
                 };
                 let f = rhs(problem.len());
                 let (mut s, mut d) = (f.clone(), f);
-                SpectralSolver::new(problem.clone(), Operator::POISSON).unwrap().solve(&mut s).unwrap();
-                DirectSolver::new(problem.clone(), Operator::POISSON).unwrap().solve(&mut d).unwrap();
+                SpectralSolver::new(problem.clone(), Operator::POISSON)
+                    .unwrap()
+                    .solve(&mut s)
+                    .unwrap();
+                DirectSolver::new(problem.clone(), Operator::POISSON)
+                    .unwrap()
+                    .solve(&mut d)
+                    .unwrap();
                 let err = max_rel_diff(&s, &d);
                 assert!(err <= 1e-10, "{shape:?} {bx:?} {bz:?}: {err:e}");
             }
@@ -97,9 +131,21 @@ fn manufactured_solution_converges_at_second_order() {
     use End::*;
     use LineLocation::*;
     let combos = [
-        [LineBc::periodic(Cell), LineBc::new(Cell, Neumann, Neumann), LineBc::new(Cell, Dirichlet, Dirichlet)],
-        [LineBc::new(Cell, Neumann, Dirichlet), LineBc::new(Cell, Dirichlet, Neumann), LineBc::periodic(Cell)],
-        [LineBc::periodic(Cell), LineBc::periodic(Cell), LineBc::new(Cell, Neumann, Neumann)],
+        [
+            LineBc::periodic(Cell),
+            LineBc::new(Cell, Neumann, Neumann),
+            LineBc::new(Cell, Dirichlet, Dirichlet),
+        ],
+        [
+            LineBc::new(Cell, Neumann, Dirichlet),
+            LineBc::new(Cell, Dirichlet, Neumann),
+            LineBc::periodic(Cell),
+        ],
+        [
+            LineBc::periodic(Cell),
+            LineBc::periodic(Cell),
+            LineBc::new(Cell, Neumann, Neumann),
+        ],
     ];
     for lines in combos {
         // Exact 1-D eigenfunctions on [0, 1] with their wavenumbers.
@@ -127,7 +173,10 @@ fn manufactured_solution_converges_at_second_order() {
                 })
                 .collect();
             let mut p: Vec<f64> = exact.iter().map(|v| -k2 * v).collect();
-            SpectralSolver::new(problem, Operator::POISSON).unwrap().solve(&mut p).unwrap();
+            SpectralSolver::new(problem, Operator::POISSON)
+                .unwrap()
+                .solve(&mut p)
+                .unwrap();
             errors.push(max_rel_diff(&p, &exact));
         }
         let order = (errors[0] / errors[1]).log2();
@@ -145,7 +194,14 @@ fn solver_input_errors() {
     let p = Problem::new([8, 8, 8], [LineBc::periodic(LineLocation::Cell); 3], 1.0).unwrap();
     let mut s = SpectralSolver::new(p.clone(), Operator::POISSON).unwrap();
     assert!(s.solve(&mut vec![0.0; 7]).is_err());
-    assert!(SpectralSolver::new(p.clone(), Operator { shift: 1.0, scale: 1.0 }).is_err());
+    assert!(SpectralSolver::new(
+        p.clone(),
+        Operator {
+            shift: 1.0,
+            scale: 1.0
+        }
+    )
+    .is_err());
     let big = Problem::new([64, 64, 64], [LineBc::periodic(LineLocation::Cell); 3], 1.0).unwrap();
     assert!(DirectSolver::new(big, Operator::POISSON).is_err());
 }

@@ -25,17 +25,30 @@ impl DirectSolver {
         check_definite(op)?;
         let len = problem.len();
         if len > DIRECT_MAX_UNKNOWNS {
-            return Err(PoissonError::TooLarge { max: DIRECT_MAX_UNKNOWNS, got: len });
+            return Err(PoissonError::TooLarge {
+                max: DIRECT_MAX_UNKNOWNS,
+                got: len,
+            });
         }
         let singular = problem.is_singular(op);
-        let sign = if op.scale > 0.0 || op.shift < 0.0 { -1.0 } else { 1.0 };
+        let sign = if op.scale > 0.0 || op.shift < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
         let entries = assemble(&problem, op, sign, singular)?;
         let matrix = SparseColMat::<usize, f64>::try_new_from_triplets(len, len, &entries)
             .map_err(|e| PoissonError::Factorisation(format!("{e:?}")))?;
         let factor = matrix
             .sp_cholesky(Side::Lower)
             .map_err(|e| PoissonError::Factorisation(format!("{e:?}")))?;
-        Ok(DirectSolver { problem, op, factor, sign, singular })
+        Ok(DirectSolver {
+            problem,
+            op,
+            factor,
+            sign,
+            singular,
+        })
     }
 }
 
@@ -100,17 +113,24 @@ impl PoissonSolver for DirectSolver {
     fn solve(&mut self, rhs: &mut [f64]) -> Result<SolveInfo, PoissonError> {
         let len = self.problem.len();
         if rhs.len() != len {
-            return Err(PoissonError::Length { expected: len, got: rhs.len() });
+            return Err(PoissonError::Length {
+                expected: len,
+                got: rhs.len(),
+            });
         }
         let mut info = SolveInfo::default();
         if self.singular {
             let mean = rhs.iter().sum::<f64>() / len as f64;
             rhs.iter_mut().for_each(|v| *v -= mean);
             rhs[0] = 0.0;
-            info = SolveInfo { zero_mean_gauge: true, rhs_mean: mean };
+            info = SolveInfo {
+                zero_mean_gauge: true,
+                rhs_mean: mean,
+            };
         }
         rhs.iter_mut().for_each(|v| *v *= self.sign);
-        self.factor.solve_in_place(MatMut::from_column_major_slice_mut(rhs, len, 1));
+        self.factor
+            .solve_in_place(MatMut::from_column_major_slice_mut(rhs, len, 1));
         if self.singular {
             let mean = rhs.iter().sum::<f64>() / len as f64;
             rhs.iter_mut().for_each(|v| *v -= mean);

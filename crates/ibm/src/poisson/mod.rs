@@ -96,11 +96,17 @@ pub struct Operator {
 
 impl Operator {
     /// `∇²_h x = f`.
-    pub const POISSON: Operator = Operator { shift: 0.0, scale: 1.0 };
+    pub const POISSON: Operator = Operator {
+        shift: 0.0,
+        scale: 1.0,
+    };
 
     /// `(1 − a ∇²_h) x = f`, the Crank–Nicolson Helmholtz operator with `a = α Δt ν` (m²).
     pub fn helmholtz(a: f64) -> Self {
-        Operator { shift: 1.0, scale: -a }
+        Operator {
+            shift: 1.0,
+            scale: -a,
+        }
     }
 }
 
@@ -135,7 +141,11 @@ impl Problem {
     }
     /// True when the operator is singular: no shift and no Dirichlet end anywhere.
     pub fn is_singular(&self, op: Operator) -> bool {
-        op.shift == 0.0 && self.lines.iter().all(|l| l.lo != End::Dirichlet && l.hi != End::Dirichlet)
+        op.shift == 0.0
+            && self
+                .lines
+                .iter()
+                .all(|l| l.lo != End::Dirichlet && l.hi != End::Dirichlet)
     }
 }
 
@@ -199,6 +209,9 @@ fn check_definite(op: Operator) -> Result<(), PoissonError> {
     if ok && op.shift.is_finite() && op.scale.is_finite() && (op.shift != 0.0 || op.scale != 0.0) {
         Ok(())
     } else {
-        Err(PoissonError::Indefinite { shift: op.shift, scale: op.scale })
+        Err(PoissonError::Indefinite {
+            shift: op.shift,
+            scale: op.scale,
+        })
     }
 }

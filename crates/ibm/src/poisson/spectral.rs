@@ -21,7 +21,10 @@ const BLOCK: usize = 16;
 enum ZSolve {
     Transform(LineTransform),
     /// Diagonal entries (times h²) at the two ends of the z-line.
-    Tridiagonal { diag_lo: f64, diag_hi: f64 },
+    Tridiagonal {
+        diag_lo: f64,
+        diag_hi: f64,
+    },
 }
 
 /// Fast solver of `σ x + c ∇²_h x = f`; see the module documentation.
@@ -130,10 +133,7 @@ impl SpectralSolver {
     fn column_stage(&self, data: &mut [f64]) -> Option<f64> {
         let [nx, ny, nz] = self.problem.shape;
         let plane = nx * ny;
-        let h2 = self.problem.h * self.problem.h;
-        let Operator { shift, scale } = self.op;
         let singular = self.problem.is_singular(self.op);
-        let total = self.problem.len() as f64;
         let shared = SharedSlice::new(data);
         let blocks = plane.div_ceil(BLOCK);
         let z_scratch = || match &self.z {
@@ -143,88 +143,173 @@ impl SpectralSolver {
         (0..blocks)
             .into_par_iter()
             .map_init(
-                || (vec![0.0; BLOCK * nz], vec![0.0; nz], z_scratch()),
+                || (vec![0.0; BLOCK * nz], vec![0.0; BLOCK * nz], z_scratch()),
                 |(buf, sweep, zs), block| {
                     let ij0 = block * BLOCK;
                     let b = BLOCK.min(plane - ij0);
+                    // Thomas sweeps run across columns (k-major, buf[k b + c]); transforms
+                    // want each column contiguous (column-major, buf[c nz + k]).
+                    let k_major = matches!(self.z, ZSolve::Tridiagonal { .. });
+                    let at = |k: usize, c: usize| if k_major { k * b + c } else { c * nz + k };
                     for k in 0..nz {
                         for c in 0..b {
                             // SAFETY: every block owns the columns ij0..ij0+b exclusively.
-                            buf[c * nz + k] = unsafe { shared.read(k * plane + ij0 + c) };
+                            buf[at(k, c)] = unsafe { shared.read(k * plane + ij0 + c) };
                         }
                     }
-                    let mut removed_mean = None;
-                    for c in 0..b {
-                        let ij = ij0 + c;
-                        let line = &mut buf[c * nz..(c + 1) * nz];
-                        let xy = self.eig_xy[ij];
-                        let zero_mode = singular && ij == 0;
-                        match &self.z {
-                            ZSolve::Transform(t) => {
-                                let zs = zs.as_mut().expect("scratch for the z transform");
-                                t.forward(line, zs);
-                                let norm = self.xy_round_trip * t.round_trip;
-                                let first = if zero_mode {
-                                    // Coefficient (0,0,0) is Σ f: remove it (zero-mean gauge).
-                                    removed_mean = Some(line[0] / total);
-                                    line[0] = 0.0;
-                                    1
-                                } else {
-                                    0
-                                };
-                                for (k, v) in line.iter_mut().enumerate().skip(first) {
-                                    *v /= norm * (shift + scale * (xy + t.eigenvalues[k]));
-                                }
-                                t.backward(line, zs);
-                            }
-                            ZSolve::Tridiagonal { diag_lo, diag_hi } => {
-                                let off = scale / h2;
-                                let diag = |k: usize| {
-                                    let d = if nz == 1 {
-                                        // A single cell: both ends act on it.
-                                        diag_lo + diag_hi + 2.0
-                                    } else if k == 0 {
-                                        *diag_lo
-                                    } else if k == nz - 1 {
-                                        *diag_hi
-                                    } else {
-                                        -2.0
-                                    };
-                                    shift + scale * (xy + d / h2)
-                                };
-                                if zero_mode {
-                                    let mean = line.iter().sum::<f64>() / nz as f64;
-                                    removed_mean = Some(mean * nz as f64 / total);
-                                    line.iter_mut().for_each(|v| *v -= mean);
-                                    // Pin the first value, solve the rest, shift to zero mean.
-                                    line[0] = 0.0;
-                                    thomas(&mut line[1..], &mut sweep[1..], |k| diag(k + 1), off);
-                                    let m = line.iter().sum::<f64>() / nz as f64;
-                                    line.iter_mut().for_each(|v| *v -= m);
-                                } else {
-                                    thomas(line, sweep, diag, off);
-                                }
-                                line.iter_mut().for_each(|v| *v /= self.xy_round_trip);
-                            }
-                        }
-                    }
+                    let zero_mode = singular && ij0 == 0;
+                    let removed = match &self.z {
+                        ZSolve::Transform(t) => self.solve_columns_by_transform(
+                            t,
+                            &mut buf[..b * nz],
+                            ij0,
+                            zero_mode,
+                            zs.as_mut().expect("z scratch"),
+                        ),
+                        ZSolve::Tridiagonal { diag_lo, diag_hi } => self.solve_columns_by_thomas(
+                            *diag_lo, *diag_hi, buf, b, ij0, zero_mode, sweep,
+                        ),
+                    };
                     for k in 0..nz {
                         for c in 0..b {
                             // SAFETY: as above, disjoint columns per block.
-                            unsafe { shared.write(k * plane + ij0 + c, buf[c * nz + k]) };
+                            unsafe { shared.write(k * plane + ij0 + c, buf[at(k, c)]) };
                         }
                     }
-                    removed_mean
+                    removed
                 },
             )
             .reduce(|| None, |a, b| a.or(b))
     }
+
+    /// Periodic z: transform, divide and back-transform each column of a column-major
+    /// block of `b` columns starting at mode `ij0`.
+    fn solve_columns_by_transform(
+        &self,
+        t: &LineTransform,
+        buf: &mut [f64],
+        ij0: usize,
+        zero_mode: bool,
+        zs: &mut LineScratch,
+    ) -> Option<f64> {
+        let nz = self.problem.shape[2];
+        let Operator { shift, scale } = self.op;
+        let norm = self.xy_round_trip * t.round_trip;
+        let mut removed = None;
+        for (c, line) in buf.chunks_mut(nz).enumerate() {
+            let is_zero = zero_mode && c == 0;
+            if is_zero {
+                // Σ_k of the (0,0) column is Σ f: its mode is removed (zero-mean gauge).
+                removed = Some(line.iter().sum::<f64>() / self.problem.len() as f64);
+            }
+            let xy = self.eig_xy[ij0 + c];
+            t.solve_diagonal(line, zs, |k, lz| {
+                if is_zero && k == 0 {
+                    f64::INFINITY
+                } else {
+                    norm * (shift + scale * (xy + lz))
+                }
+            });
+        }
+        removed
+    }
+
+    /// Bounded z: Thomas sweeps of `σ + c(λ_xy + D_zz)` run across the `b` columns of a
+    /// k-major block at once (independent recursions, so they vectorise). The singular
+    /// (0,0) column is solved alone with its first value pinned, then shifted to zero mean.
+    #[allow(clippy::too_many_arguments)]
+    fn solve_columns_by_thomas(
+        &self,
+        diag_lo: f64,
+        diag_hi: f64,
+        buf: &mut [f64],
+        b: usize,
+        ij0: usize,
+        zero_mode: bool,
+        sweep: &mut [f64],
+    ) -> Option<f64> {
+        let nz = self.problem.shape[2];
+        let Operator { shift, scale } = self.op;
+        let h2 = self.problem.h * self.problem.h;
+        let off = scale / h2;
+        let end = |k: usize| {
+            if nz == 1 {
+                diag_lo + diag_hi + 2.0
+            } else if k == 0 {
+                diag_lo
+            } else if k == nz - 1 {
+                diag_hi
+            } else {
+                -2.0
+            }
+        };
+        let xy = &self.eig_xy[ij0..ij0 + b];
+        let inv = 1.0 / self.xy_round_trip;
+        let mut removed = None;
+        // The (0,0) mode (column 0 of block 0) of a singular problem is solved on its own.
+        let first = usize::from(zero_mode);
+        if zero_mode {
+            let mean = (0..nz).map(|k| buf[k * b]).sum::<f64>() / nz as f64;
+            removed = Some(mean * nz as f64 / self.problem.len() as f64);
+            (0..nz).for_each(|k| buf[k * b] -= mean);
+            // Pin the first value, solve rows 1.. (row 0 holds by compatibility), zero the mean.
+            buf[0] = 0.0;
+            thomas_strided(
+                &mut buf[b..],
+                &mut sweep[b..],
+                b,
+                nz - 1,
+                |k| shift + scale * end(k + 1) / h2,
+                off,
+            );
+            let m = (0..nz).map(|k| buf[k * b]).sum::<f64>() / nz as f64;
+            (0..nz).for_each(|k| buf[k * b] = (buf[k * b] - m) * inv);
+        }
+        // Forward sweep over the remaining columns, all at once.
+        let dk = |k: usize, c: usize| shift + scale * (xy[c] + end(k) / h2);
+        for c in first..b {
+            let d = dk(0, c);
+            sweep[c] = off / d;
+            buf[c] /= d;
+        }
+        for k in 1..nz {
+            let (prev, cur) = buf.split_at_mut(k * b);
+            let (sprev, scur) = sweep.split_at_mut(k * b);
+            let (prev, sprev) = (&prev[(k - 1) * b..], &sprev[(k - 1) * b..]);
+            for c in first..b {
+                let d = dk(k, c) - off * sprev[c];
+                scur[c] = off / d;
+                cur[c] = (cur[c] - off * prev[c]) / d;
+            }
+        }
+        for k in (0..nz - 1).rev() {
+            let (cur, next) = buf.split_at_mut((k + 1) * b);
+            let cur = &mut cur[k * b..];
+            let s = &sweep[k * b..(k + 1) * b];
+            for c in first..b {
+                cur[c] -= s[c] * next[c];
+            }
+        }
+        for k in 0..nz {
+            buf[k * b + first..(k + 1) * b]
+                .iter_mut()
+                .for_each(|v| *v *= inv);
+        }
+        removed
+    }
 }
 
-/// Thomas algorithm for a tridiagonal system with constant off-diagonal `off` and
-/// diagonal `diag(k)`; `rhs` is overwritten with the solution, `sweep` is scratch.
-fn thomas(rhs: &mut [f64], sweep: &mut [f64], diag: impl Fn(usize) -> f64, off: f64) {
-    let n = rhs.len();
+/// Thomas algorithm for `n` unknowns stored with `stride` in `rhs` (overwritten with the
+/// solution), constant off-diagonal `off`, diagonal `diag(k)`; `sweep` is scratch with
+/// the same layout.
+fn thomas_strided(
+    rhs: &mut [f64],
+    sweep: &mut [f64],
+    stride: usize,
+    n: usize,
+    diag: impl Fn(usize) -> f64,
+    off: f64,
+) {
     if n == 0 {
         return;
     }
@@ -232,12 +317,12 @@ fn thomas(rhs: &mut [f64], sweep: &mut [f64], diag: impl Fn(usize) -> f64, off: 
     sweep[0] = off / d;
     rhs[0] /= d;
     for k in 1..n {
-        d = diag(k) - off * sweep[k - 1];
-        sweep[k] = off / d;
-        rhs[k] = (rhs[k] - off * rhs[k - 1]) / d;
+        d = diag(k) - off * sweep[(k - 1) * stride];
+        sweep[k * stride] = off / d;
+        rhs[k * stride] = (rhs[k * stride] - off * rhs[(k - 1) * stride]) / d;
     }
     for k in (0..n - 1).rev() {
-        rhs[k] -= sweep[k] * rhs[k + 1];
+        rhs[k * stride] -= sweep[k * stride] * rhs[(k + 1) * stride];
     }
 }
 
@@ -251,7 +336,10 @@ impl PoissonSolver for SpectralSolver {
     fn solve(&mut self, rhs: &mut [f64]) -> Result<SolveInfo, PoissonError> {
         let expected = self.problem.len();
         if rhs.len() != expected {
-            return Err(PoissonError::Length { expected, got: rhs.len() });
+            return Err(PoissonError::Length {
+                expected,
+                got: rhs.len(),
+            });
         }
         self.plane_stage(rhs, true);
         let removed = self.column_stage(rhs);

@@ -15,7 +15,7 @@
 use super::{End, LineBc, LineLocation, PoissonError};
 use realfft::num_complex::Complex;
 use realfft::{ComplexToReal, RealFftPlanner, RealToComplex};
-use rustdct::{Dst1, DctPlanner, TransformType2And3, TransformType4};
+use rustdct::{DctPlanner, Dst1, TransformType2And3, TransformType4};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
@@ -43,7 +43,6 @@ enum Plan {
 
 /// Work space of one thread for [`LineTransform`].
 pub(crate) struct LineScratch {
-    real: Vec<f64>,
     spectrum: Vec<Complex<f64>>,
     complex_scratch: Vec<Complex<f64>>,
     real_scratch: Vec<f64>,
@@ -83,7 +82,9 @@ impl LineTransform {
             }
             Kind::FaceDirichletDirichlet => Box::new(move |k| PI * (k + 1) as f64 / (nf + 1.0)),
         };
-        let eigenvalues = (0..n).map(|k| -(2.0 - 2.0 * theta(k).cos()) / (h * h)).collect();
+        let eigenvalues = (0..n)
+            .map(|k| -(2.0 - 2.0 * theta(k).cos()) / (h * h))
+            .collect();
         let (plan, round_trip) = if n == 1 {
             (Plan::Identity, 1.0)
         } else {
@@ -124,7 +125,6 @@ impl LineTransform {
             Plan::Identity => (0, 0),
         };
         LineScratch {
-            real: vec![0.0; self.n],
             spectrum: vec![Complex::default(); self.n / 2 + 1],
             complex_scratch: vec![Complex::default(); complex_len],
             real_scratch: vec![0.0; real_len],
@@ -136,8 +136,8 @@ impl LineTransform {
         match &self.plan {
             Plan::Identity => {}
             Plan::Fourier { r2c, .. } => {
-                s.real.copy_from_slice(line);
-                r2c.process_with_scratch(&mut s.real, &mut s.spectrum, &mut s.complex_scratch)
+                // The input is consumed by the FFT and then overwritten by the packing.
+                r2c.process_with_scratch(line, &mut s.spectrum, &mut s.complex_scratch)
                     .expect("buffer sizes are fixed at planning");
                 pack_half_complex(&s.spectrum, line);
             }
@@ -146,10 +146,48 @@ impl LineTransform {
                 _ => p.process_dst2_with_scratch(line, &mut s.real_scratch),
             },
             Plan::Type4(p) => match self.kind {
-                Kind::CellNeumannDirichlet => p.process_dct4_with_scratch(line, &mut s.real_scratch),
+                Kind::CellNeumannDirichlet => {
+                    p.process_dct4_with_scratch(line, &mut s.real_scratch)
+                }
                 _ => p.process_dst4_with_scratch(line, &mut s.real_scratch),
             },
             Plan::Dst1(p) => p.process_dst1_with_scratch(line, &mut s.real_scratch),
+        }
+    }
+
+    /// `line ← backward(forward(line) / divisor)`, where `divisor(k, λ_k)` is evaluated per
+    /// coefficient (an infinite divisor zeroes a mode). For the Fourier transform the
+    /// division acts on the complex spectrum directly, skipping the half-complex packing.
+    pub fn solve_diagonal(
+        &self,
+        line: &mut [f64],
+        s: &mut LineScratch,
+        divisor: impl Fn(usize, f64) -> f64,
+    ) {
+        match &self.plan {
+            Plan::Fourier { r2c, c2r } => {
+                r2c.process_with_scratch(line, &mut s.spectrum, &mut s.complex_scratch)
+                    .expect("buffer sizes are fixed at planning");
+                for (m, c) in s.spectrum.iter_mut().enumerate() {
+                    // Half-complex index of mode m (both parts share the eigenvalue).
+                    let k = if m == 0 { 0 } else { 2 * m - 1 };
+                    *c /= divisor(k, self.eigenvalues[k]);
+                }
+                let n = self.n;
+                s.spectrum[0].im = 0.0;
+                if n % 2 == 0 {
+                    s.spectrum[n / 2].im = 0.0;
+                }
+                c2r.process_with_scratch(&mut s.spectrum, line, &mut s.complex_scratch)
+                    .expect("imaginary parts of the real modes are zero");
+            }
+            _ => {
+                self.forward(line, s);
+                for (k, v) in line.iter_mut().enumerate() {
+                    *v /= divisor(k, self.eigenvalues[k]);
+                }
+                self.backward(line, s);
+            }
         }
     }
 
@@ -207,7 +245,10 @@ mod tests {
         (0..n)
             .map(|i| {
                 let mut v = -2.0 * x[i];
-                for (nb, end) in [(i.checked_sub(1), bc.lo), ((i + 1 < n).then_some(i + 1), bc.hi)] {
+                for (nb, end) in [
+                    (i.checked_sub(1), bc.lo),
+                    ((i + 1 < n).then_some(i + 1), bc.hi),
+                ] {
                     v += match (nb, end) {
                         (Some(j), _) => x[j],
                         (None, End::Periodic) => x[if i == 0 { n - 1 } else { 0 }],
