@@ -1,1 +1,63 @@
-fn main() {}
+//! Criterion benchmarks of the Navier–Stokes core: pressure solves (spectral, periodic
+//! and walls-in-z; faer direct at 32³) and full RK3 steps of a periodic Taylor–Green box.
+//! Run with `cargo bench --bench fluid`; the README's performance table comes from here.
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use ibm::poisson::{DirectSolver, Operator, PoissonSolver, SpectralSolver};
+use ibm::{Diffusion, TimeStepControl};
+use ibmdem::cases::bench::poisson_problem;
+use ibmdem::cases::taylor_green::vortex_3d;
+use std::time::Duration;
+
+fn rhs(len: usize) -> Vec<f64> {
+    (0..len).map(|i| ((i * 7919) % 1013) as f64 - 506.0).collect()
+}
+
+fn poisson(c: &mut Criterion) {
+    let mut group = c.benchmark_group("poisson");
+    group.sample_size(20).measurement_time(Duration::from_secs(4));
+    for n in [64usize, 128] {
+        for walls in [false, true] {
+            let problem = poisson_problem(n, walls);
+            let mut solver = SpectralSolver::new(problem.clone(), Operator::POISSON).unwrap();
+            let f = rhs(problem.len());
+            let mut work = f.clone();
+            group.throughput(Throughput::Elements(problem.len() as u64));
+            let name = if walls { "spectral_walls_z" } else { "spectral_periodic" };
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| {
+                    work.copy_from_slice(&f);
+                    solver.solve(&mut work).unwrap()
+                })
+            });
+        }
+    }
+    let problem = poisson_problem(32, true);
+    let mut direct = DirectSolver::new(problem.clone(), Operator::POISSON).unwrap();
+    let f = rhs(problem.len());
+    let mut work = f.clone();
+    group.bench_function(BenchmarkId::new("faer_direct_walls_z", 32), |b| {
+        b.iter(|| {
+            work.copy_from_slice(&f);
+            direct.solve(&mut work).unwrap()
+        })
+    });
+    group.finish();
+}
+
+fn rk3_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("rk3_step");
+    group.sample_size(10).measurement_time(Duration::from_secs(6));
+    for n in [64usize, 128] {
+        for (name, diffusion) in [("explicit", Diffusion::Explicit), ("crank_nicolson", Diffusion::CrankNicolson)] {
+            let mut fluid = vortex_3d(n, 1600.0, diffusion, TimeStepControl::default()).unwrap();
+            fluid.step().unwrap();
+            group.throughput(Throughput::Elements((n * n * n) as u64));
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| b.iter(|| fluid.step().unwrap()));
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, poisson, rk3_step);
+criterion_main!(benches);

@@ -9,11 +9,18 @@ use ibm::{
 };
 use ibmdem::cases::{cavity, channel, taylor_green};
 
+/// `validation/analytic_flows.toml`: the references and tolerances of these tests.
+fn reference(table: &str, key: &str) -> f64 {
+    let doc: toml::Table = include_str!("../validation/analytic_flows.toml").parse().expect("valid TOML");
+    doc[table][key].as_float().unwrap_or_else(|| panic!("{table}.{key} is a number"))
+}
+
 #[test]
 fn taylor_green_2d_spatial_order_at_least_1_9() {
     let r = taylor_green::spatial_convergence(&[32, 64]).unwrap();
+    assert_eq!(r.nu, reference("taylor_green_2d", "nu"));
     assert!(
-        r.order[0] >= 1.9,
+        r.order[0] >= reference("taylor_green_2d", "min_spatial_order"),
         "observed order {:?}, errors {:?}",
         r.order,
         r.error_l2
@@ -24,10 +31,10 @@ fn taylor_green_2d_spatial_order_at_least_1_9() {
 fn taylor_green_2d_temporal_order_crank_nicolson_at_least_2() {
     // Self-convergence on a 32² grid, Δt = 0.1, 0.05, 0.025 against Δt/16 (CFL ≈ 1 at Δt = 0.1).
     let r = taylor_green::temporal_convergence(32, 0.1, Diffusion::CrankNicolson).unwrap();
-    // Measured 2.02 and 2.07; Crank–Nicolson is second order, so ≥ 2 up to 1 % asymptotic scatter.
+    // Measured 2.02 and 2.07.
     for o in &r.order {
         assert!(
-            *o >= 1.98,
+            *o >= reference("taylor_green_2d", "min_temporal_order_crank_nicolson"),
             "temporal orders {:?}, errors {:?}",
             r.order,
             r.error_l2
@@ -44,40 +51,43 @@ fn taylor_green_2d_temporal_order_crank_nicolson_at_least_2() {
 
 #[test]
 fn poiseuille_steady_profile_is_the_discrete_exact_solution() {
+    let tol = reference("poiseuille", "tolerance");
     for diffusion in [Diffusion::Explicit, Diffusion::CrankNicolson] {
         let coarse = channel::run(8, channel::Drive::BodyForce(8.0), diffusion, 4.0).unwrap();
         let fine = channel::run(16, channel::Drive::BodyForce(8.0), diffusion, 4.0).unwrap();
         for r in [&coarse, &fine] {
             assert!(
-                r.error_vs_discrete < 1e-8,
+                r.error_vs_discrete < tol,
                 "{diffusion:?} ny = {}: {:e}",
                 r.ny,
                 r.error_vs_discrete
             );
         }
         // The wall offset G h²/(8μ) relative to u_max = G H²/(8μ) is (h/H)²: second order.
-        assert!((coarse.error_vs_continuous - 1.0 / 64.0).abs() < 1e-8);
-        assert!((fine.error_vs_continuous - 1.0 / 256.0).abs() < 1e-8);
+        assert!((coarse.error_vs_continuous - 1.0 / 64.0).abs() < tol);
+        assert!((fine.error_vs_continuous - 1.0 / 256.0).abs() < tol);
     }
 }
 
 #[test]
 fn bulk_velocity_controller_holds_target_and_reports_the_pressure_gradient() {
+    let tol = reference("bulk_controller", "tolerance");
+    let target = reference("bulk_controller", "bulk_velocity");
     for diffusion in [Diffusion::Explicit, Diffusion::CrankNicolson] {
-        let r = channel::run(16, channel::Drive::BulkVelocity(1.0), diffusion, 4.0).unwrap();
+        let r = channel::run(16, channel::Drive::BulkVelocity(target), diffusion, 4.0).unwrap();
         assert!(
-            (r.bulk_velocity - 1.0).abs() < 1e-12,
+            (r.bulk_velocity - target).abs() < 1e-12,
             "bulk {}",
             r.bulk_velocity
         );
         // Discrete Poiseuille: G = 12 μ U_b / (H² + 2h²), H = 1, h = 1/16, μ = 1.
-        let expected = 12.0 / (1.0 + 2.0 / 256.0);
+        let expected = 12.0 * target / (1.0 + 2.0 / 256.0);
         assert!(
-            (r.driving_force - expected).abs() < 1e-8 * expected,
+            (r.driving_force - expected).abs() < tol * expected,
             "G = {} vs {expected}",
             r.driving_force
         );
-        assert!(r.error_vs_discrete < 1e-8);
+        assert!(r.error_vs_discrete < tol);
     }
 }
 
@@ -126,7 +136,7 @@ fn taylor_green_3d_energy_decays_monotonically_at_cfl_0_8() {
         "the run covers the vortex breakdown (t = {t_end})"
     );
     assert!(e_end.is_finite() && e_end > 0.0);
-    assert!(scaled_divergence(fluid.velocity(), fluid.grid()) <= 1e-12);
+    assert!(scaled_divergence(fluid.velocity(), fluid.grid()) <= reference("divergence", "tolerance"));
 }
 
 #[test]
@@ -143,8 +153,9 @@ fn divergence_after_projection_is_round_off() {
     for _ in 0..5 {
         tg.step().unwrap();
         cav.step().unwrap();
-        assert!(scaled_divergence(tg.velocity(), tg.grid()) <= 1e-12);
-        assert!(scaled_divergence(cav.velocity(), cav.grid()) <= 1e-12);
+        let tol = reference("divergence", "tolerance");
+        assert!(scaled_divergence(tg.velocity(), tg.grid()) <= tol);
+        assert!(scaled_divergence(cav.velocity(), cav.grid()) <= tol);
     }
 }
 
@@ -178,7 +189,7 @@ fn inflow_outflow_divergence_stays_at_round_off() {
             let info = fluid.step().unwrap();
             let div = scaled_divergence(fluid.velocity(), fluid.grid());
             assert!(
-                div <= 1e-12,
+                div <= reference("divergence", "tolerance"),
                 "{diffusion:?} step {}: scaled divergence {div:e}",
                 info.step
             );
@@ -239,7 +250,7 @@ fn kinetic_energy_of_2d_taylor_green_decays_at_the_viscous_rate() {
     let ratio = kinetic_energy(f.velocity(), f.grid()) / e0;
     let exact = (-4.0 * taylor_green::NU).exp();
     assert!(
-        (ratio / exact - 1.0).abs() < 2e-3,
+        (ratio / exact - 1.0).abs() < reference("taylor_green_2d", "energy_decay_tolerance"),
         "E(1)/E(0) = {ratio}, exact {exact}"
     );
 }
