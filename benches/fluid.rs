@@ -10,12 +10,16 @@ use ibmdem::cases::taylor_green::vortex_3d;
 use std::time::Duration;
 
 fn rhs(len: usize) -> Vec<f64> {
-    (0..len).map(|i| ((i * 7919) % 1013) as f64 - 506.0).collect()
+    (0..len)
+        .map(|i| ((i * 7919) % 1013) as f64 - 506.0)
+        .collect()
 }
 
 fn poisson(c: &mut Criterion) {
     let mut group = c.benchmark_group("poisson");
-    group.sample_size(20).measurement_time(Duration::from_secs(4));
+    group
+        .sample_size(20)
+        .measurement_time(Duration::from_secs(4));
     for n in [64usize, 128] {
         for walls in [false, true] {
             let problem = poisson_problem(n, walls);
@@ -23,7 +27,11 @@ fn poisson(c: &mut Criterion) {
             let f = rhs(problem.len());
             let mut work = f.clone();
             group.throughput(Throughput::Elements(problem.len() as u64));
-            let name = if walls { "spectral_walls_z" } else { "spectral_periodic" };
+            let name = if walls {
+                "spectral_walls_z"
+            } else {
+                "spectral_periodic"
+            };
             group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
                 b.iter(|| {
                     work.copy_from_slice(&f);
@@ -47,13 +55,20 @@ fn poisson(c: &mut Criterion) {
 
 fn rk3_step(c: &mut Criterion) {
     let mut group = c.benchmark_group("rk3_step");
-    group.sample_size(10).measurement_time(Duration::from_secs(6));
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(6));
     for n in [64usize, 128] {
-        for (name, diffusion) in [("explicit", Diffusion::Explicit), ("crank_nicolson", Diffusion::CrankNicolson)] {
+        for (name, diffusion) in [
+            ("explicit", Diffusion::Explicit),
+            ("crank_nicolson", Diffusion::CrankNicolson),
+        ] {
             let mut fluid = vortex_3d(n, 1600.0, diffusion, TimeStepControl::default()).unwrap();
             fluid.step().unwrap();
             group.throughput(Throughput::Elements((n * n * n) as u64));
-            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| b.iter(|| fluid.step().unwrap()));
+            group.bench_with_input(BenchmarkId::new(name, n), &n, |b, _| {
+                b.iter(|| fluid.step().unwrap())
+            });
         }
     }
     group.finish();

@@ -52,6 +52,11 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Literature closure laws: list, evaluate drag, Nusselt, lift and torque.
+    Closure {
+        #[command(subcommand)]
+        command: ClosureCommand,
+    },
     /// Time the spectral pressure solver on an n³ grid.
     BenchPoisson {
         #[arg(long, default_value_t = 64)]
@@ -60,6 +65,76 @@ enum Command {
         bc: PoissonBc,
         #[arg(long, default_value_t = 20)]
         solves: usize,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Subcommand)]
+enum ClosureCommand {
+    /// Every model with its kind, citation, validity range and convention.
+    List {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Drag: Re = ρ d U_s/μ (superficial slip; the plain Re for a single particle).
+    /// Output f_drag = drag-only force/(3πμ d U_s), f_total = f_drag/ε, cd where defined.
+    Drag {
+        /// stokes, oseen, schiller-naumann, clift-grace-weber, clift-gauvin, haider-levenspiel,
+        /// morsi-alexander, beetstra, tenneti, tang, hill-koch-ladd, wen-yu, gidaspow,
+        /// gidaspow-blend, ergun, di-felice, rong, syamlal-obrien
+        #[arg(long)]
+        model: String,
+        #[arg(long)]
+        re: f64,
+        /// Solid fraction φ (0 for single-particle laws).
+        #[arg(long, default_value_t = 0.0)]
+        phi: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Fluid–particle heat transfer Nu = h d/k_f (Re on the superficial slip for beds).
+    Nusselt {
+        /// ranz-marshall, whitaker, gunn, wakao-kaguei, tavassoli
+        #[arg(long)]
+        model: String,
+        #[arg(long)]
+        re: f64,
+        /// Prandtl number of the fluid.
+        #[arg(long)]
+        pr: f64,
+        #[arg(long, default_value_t = 0.0)]
+        phi: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Lift on a sphere, slip perpendicular to shear/spin. Output f_lift = F_L/(3πμ d|u_rel|)
+    /// and c_l = F_L/(½ρu²πd²/4).
+    Lift {
+        /// saffman, saffman-mei (need --re-shear); rubinow-keller, oesterle-bui-dinh, loth-spin (need --re-spin)
+        #[arg(long)]
+        model: String,
+        /// Particle Reynolds number ρ d |u_rel|/μ.
+        #[arg(long)]
+        re: f64,
+        /// Shear Reynolds number G d²/ν (G the shear rate or |fluid vorticity|).
+        #[arg(long, default_value_t = 0.0)]
+        re_shear: f64,
+        /// Spin Reynolds number |ω_f/2 − Ω_p| d²/ν.
+        #[arg(long, default_value_t = 0.0)]
+        re_spin: f64,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Torque on a sphere rotating at |Ω_rel| relative to the fluid. Output
+    /// t_ratio = T/(8πμa³|Ω_rel|) and c_r = T/(½ρa⁵Ω²).
+    Torque {
+        /// stokes-rotation, rotating-sphere, shear-stokes
+        #[arg(long)]
+        model: String,
+        /// Rotation Reynolds number |Ω_rel| d²/ν.
+        #[arg(long)]
+        re_omega: f64,
         #[arg(long)]
         json: bool,
     },
@@ -158,6 +233,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 )
             });
         }
+        Command::Closure { command } => run_closure(command)?,
         Command::BenchPoisson {
             n,
             bc,
@@ -169,6 +245,119 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 format!(
                     "{}³ {} Poisson, {} threads: median {:.2} ms, best {:.2} ms",
                     r.n, r.bc, r.threads, r.ms_per_solve, r.ms_best
+                )
+            });
+        }
+    }
+    Ok(())
+}
+
+fn run_closure(command: ClosureCommand) -> Result<(), Box<dyn std::error::Error>> {
+    use closures::correlations as c;
+    let flag = |in_range: bool| {
+        if in_range {
+            ""
+        } else {
+            "  (OUTSIDE the validity range)"
+        }
+    };
+    match command {
+        ClosureCommand::List { json } => {
+            #[derive(Serialize)]
+            struct List {
+                models: Vec<c::ModelInfo>,
+            }
+            emit(
+                json,
+                &List {
+                    models: c::catalogue(),
+                },
+                |l| {
+                    l.models
+                        .iter()
+                        .map(|m| format!("{:20} {:22} {}\n", m.name, m.kind.name(), m.citation))
+                        .collect()
+                },
+            );
+        }
+        ClosureCommand::Drag {
+            model,
+            re,
+            phi,
+            json,
+        } => {
+            let v = c::drag_model(&model)?.evaluate(re, phi)?;
+            emit(json, &v, |v| {
+                format!(
+                    "{} at Re_s = {}, phi = {}: f_drag = {:.6}, f_total = {:.6}{}{}",
+                    v.model,
+                    v.re,
+                    v.phi,
+                    v.f_drag,
+                    v.f_total,
+                    v.cd.map(|cd| format!(", C_d = {cd:.6}"))
+                        .unwrap_or_default(),
+                    flag(v.in_range)
+                )
+            });
+        }
+        ClosureCommand::Nusselt {
+            model,
+            re,
+            pr,
+            phi,
+            json,
+        } => {
+            let v = c::nusselt_model(&model)?.evaluate(re, pr, phi)?;
+            emit(json, &v, |v| {
+                format!(
+                    "{} at Re = {}, Pr = {}, phi = {}: Nu = {:.6}{}",
+                    v.model,
+                    v.re,
+                    v.pr,
+                    v.phi,
+                    v.nu,
+                    flag(v.in_range)
+                )
+            });
+        }
+        ClosureCommand::Lift {
+            model,
+            re,
+            re_shear,
+            re_spin,
+            json,
+        } => {
+            let v = c::lift_model(&model)?.evaluate(c::lift::LiftInputs {
+                re,
+                re_shear,
+                re_spin,
+            })?;
+            emit(json, &v, |v| {
+                format!(
+                    "{} at Re = {}, Re_G = {}, Re_Omega = {}: f_lift = {:.6e}{}",
+                    v.model,
+                    v.re,
+                    v.re_shear,
+                    v.re_spin,
+                    v.f_lift,
+                    flag(v.in_range)
+                )
+            });
+        }
+        ClosureCommand::Torque {
+            model,
+            re_omega,
+            json,
+        } => {
+            let v = c::torque_model(&model)?.evaluate(re_omega)?;
+            emit(json, &v, |v| {
+                format!(
+                    "{} at Re_omega = {}: T/T_Stokes = {:.6}{}",
+                    v.model,
+                    v.re_omega,
+                    v.t_ratio,
+                    flag(v.in_range)
                 )
             });
         }

@@ -11,8 +11,12 @@ use ibmdem::cases::{cavity, channel, taylor_green};
 
 /// `validation/analytic_flows.toml`: the references and tolerances of these tests.
 fn reference(table: &str, key: &str) -> f64 {
-    let doc: toml::Table = include_str!("../validation/analytic_flows.toml").parse().expect("valid TOML");
-    doc[table][key].as_float().unwrap_or_else(|| panic!("{table}.{key} is a number"))
+    let doc: toml::Table = include_str!("../validation/analytic_flows.toml")
+        .parse()
+        .expect("valid TOML");
+    doc[table][key]
+        .as_float()
+        .unwrap_or_else(|| panic!("{table}.{key} is a number"))
 }
 
 #[test]
@@ -136,7 +140,9 @@ fn taylor_green_3d_energy_decays_monotonically_at_cfl_0_8() {
         "the run covers the vortex breakdown (t = {t_end})"
     );
     assert!(e_end.is_finite() && e_end > 0.0);
-    assert!(scaled_divergence(fluid.velocity(), fluid.grid()) <= reference("divergence", "tolerance"));
+    assert!(
+        scaled_divergence(fluid.velocity(), fluid.grid()) <= reference("divergence", "tolerance")
+    );
 }
 
 #[test]

@@ -1,0 +1,61 @@
+//! Fluid–particle heat transfer, Nu = h d / k_f. Re = ρ d U / μ on the superficial slip
+//! for the bed correlations (Gunn, Wakao–Kaguei, Tavassoli), the slip for a single sphere.
+
+use super::{Interval, Kind, ModelInfo, NusseltModel, Range};
+
+fn range(re: (f64, f64), pr: (f64, f64), phi: Option<(f64, f64)>) -> Range {
+    Range {
+        re: Interval::new(re.0, re.1),
+        phi: phi.map(|p| Interval::new(p.0, p.1)),
+        pr: Some(Interval::new(pr.0, pr.1)),
+        re_secondary: None,
+    }
+}
+
+const SINGLE: &str = "Nu = h d/k_f of an isolated sphere; Re = rho d U/mu; phi must be 0";
+const BED: &str =
+    "Nu = h d/k_f in a bed or suspension; Re = rho d U_s/mu (superficial slip), phi solid fraction";
+
+pub fn gunn(re: f64, pr: f64, phi: f64) -> f64 {
+    let e = 1.0 - phi;
+    let p = pr.cbrt();
+    (7.0 - 10.0 * e + 5.0 * e * e) * (1.0 + 0.7 * re.powf(0.2) * p)
+        + (1.33 - 2.4 * e + 1.2 * e * e) * re.powf(0.7) * p
+}
+
+pub fn tavassoli(re: f64, pr: f64, phi: f64) -> f64 {
+    let e = 1.0 - phi;
+    let p = pr.cbrt();
+    (7.0 - 10.0 * e + 5.0 * e * e) * (1.0 + 0.1 * re.powf(0.2) * p)
+        + (1.33 - 2.31 * e + 1.16 * e * e) * re.powf(0.7) * p
+}
+
+pub fn models() -> Vec<NusseltModel> {
+    vec![
+        NusseltModel {
+            info: ModelInfo { name: "ranz-marshall", kind: Kind::Nusselt, citation: "W. E. Ranz & W. R. Marshall (1952), Chem. Eng. Prog. 48:141 & 173: Nu = 2 + 0.6 Re^(1/2) Pr^(1/3)", range: range((0.0, 200.0), (0.0, 250.0), None), convention: SINGLE },
+            nu: |re, pr, _| 2.0 + 0.6 * re.sqrt() * pr.cbrt(),
+            uses_phi: false,
+        },
+        NusseltModel {
+            info: ModelInfo { name: "whitaker", kind: Kind::Nusselt, citation: "S. Whitaker (1972), AIChE J. 18:361: Nu = 2 + (0.4 Re^(1/2) + 0.06 Re^(2/3)) Pr^0.4 (viscosity ratio 1)", range: range((3.5, 7.6e4), (0.71, 380.0), None), convention: SINGLE },
+            nu: |re, pr, _| 2.0 + (0.4 * re.sqrt() + 0.06 * re.powf(2.0 / 3.0)) * pr.powf(0.4),
+            uses_phi: false,
+        },
+        NusseltModel {
+            info: ModelInfo { name: "gunn", kind: Kind::Nusselt, citation: "D. J. Gunn (1978), Int. J. Heat Mass Transfer 21:467: Nu = (7 - 10 eps + 5 eps^2)(1 + 0.7 Re^0.2 Pr^(1/3)) + (1.33 - 2.4 eps + 1.2 eps^2) Re^0.7 Pr^(1/3)", range: range((0.0, 1.0e5), (0.0, 1.0e3), Some((0.0, 0.65))), convention: BED },
+            nu: gunn,
+            uses_phi: true,
+        },
+        NusseltModel {
+            info: ModelInfo { name: "wakao-kaguei", kind: Kind::Nusselt, citation: "N. Wakao & S. Kaguei (1982), Heat and Mass Transfer in Packed Beds, Gordon & Breach: Nu = 2 + 1.1 Re^0.6 Pr^(1/3) (packed beds, 15 < Re < 8500)", range: range((15.0, 8500.0), (0.5, 1.0e3), Some((0.35, 0.65))), convention: BED },
+            nu: |re, pr, _| 2.0 + 1.1 * re.powf(0.6) * pr.cbrt(),
+            uses_phi: true,
+        },
+        NusseltModel {
+            info: ModelInfo { name: "tavassoli", kind: Kind::Nusselt, citation: "H. Tavassoli, S. H. L. Kriebitzsch, M. A. van der Hoef, E. A. J. F. Peters & J. A. M. Kuipers (2013), Int. J. Multiphase Flow 57:29: Nu = (7 - 10 eps + 5 eps^2)(1 + 0.1 Re^0.2 Pr^(1/3)) + (1.33 - 2.31 eps + 1.16 eps^2) Re^0.7 Pr^(1/3) (from memory of the paper: check)", range: range((0.0, 100.0), (0.5, 1.0), Some((0.1, 0.5))), convention: BED },
+            nu: tavassoli,
+            uses_phi: true,
+        },
+    ]
+}

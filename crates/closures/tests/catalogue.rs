@@ -1,0 +1,341 @@
+//! Catalogue checks: published values, limits, continuity, range flags, invalid input,
+//! fitting recovery and report files.
+
+use closures::convention::Force;
+use closures::correlations::{self, lift::LiftInputs, Kind};
+use closures::fit::{fit, DataPoint, TennetiForm};
+use closures::report::{log_log_plot, Series, Table};
+use closures::Error;
+use rand::{rngs::StdRng, SeedableRng};
+use rand_distr::{Distribution, Normal};
+
+fn check_values() -> toml::Table {
+    include_str!("../../../validation/closure_check_values.toml")
+        .parse()
+        .unwrap()
+}
+
+fn f(name: &str, re: f64, phi: f64) -> closures::correlations::DragValue {
+    correlations::drag_model(name)
+        .unwrap()
+        .evaluate(re, phi)
+        .unwrap()
+}
+
+#[test]
+fn single_particle_check_values_at_re_200() {
+    let t = &check_values()["single_particle_re200"];
+    let re = t["re"].as_float().unwrap();
+    let tol = t["tolerance"].as_float().unwrap();
+    for name in ["clift-grace-weber", "morsi-alexander", "haider-levenspiel"] {
+        let expected = t[name].as_float().unwrap();
+        let cd = f(name, re, 0.0).cd.unwrap();
+        assert!(
+            (cd / expected - 1.0).abs() < tol,
+            "{name}: C_d = {cd}, published {expected}"
+        );
+    }
+}
+
+#[test]
+fn beetstra_stokes_limit() {
+    let t = &check_values()["beetstra_stokes_limit"];
+    let tol = t["tolerance"].as_float().unwrap();
+    let phis = t["phi"].as_array().unwrap();
+    let fs = t["f"].as_array().unwrap();
+    for (p, v) in phis.iter().zip(fs) {
+        let (p, v) = (p.as_float().unwrap(), v.as_float().unwrap());
+        let got = f("beetstra", 0.0, p).f_drag;
+        assert!((got - v).abs() < tol, "phi = {p}: {got} vs {v}");
+        // and continuously as Re → 0
+        assert!((f("beetstra", 1e-8, p).f_drag - got).abs() < 1e-4);
+    }
+}
+
+#[test]
+fn stokes_limits_and_conventions() {
+    for name in [
+        "stokes",
+        "oseen",
+        "schiller-naumann",
+        "clift-grace-weber",
+        "clift-gauvin",
+        "haider-levenspiel",
+        "morsi-alexander",
+    ] {
+        let v = f(name, 1e-6, 0.0);
+        assert!((v.f_drag - 1.0).abs() < 1e-3, "{name}: {}", v.f_drag);
+        assert_eq!(v.f_drag, v.f_total);
+        let v = f(name, 5.0, 0.0);
+        assert!((v.cd.unwrap() * 5.0 / 24.0 - v.f_drag).abs() < 1e-12);
+    }
+    // Dense laws: f_total = f_drag/ε; Wen–Yu → Schiller–Naumann and HKL → Oseen as φ → 0.
+    for m in correlations::drag_models()
+        .into_iter()
+        .filter(|m| m.info.kind == Kind::DenseDrag)
+    {
+        let v = m.evaluate(30.0, 0.3).unwrap();
+        assert!(
+            (v.f_total * 0.7 - v.f_drag).abs() < 1e-12 * v.f_drag,
+            "{}",
+            m.info.name
+        );
+        assert!(v.f_drag.is_finite() && v.f_drag > 0.0, "{}", m.info.name);
+    }
+    assert!(
+        (f("wen-yu", 50.0, 0.0).f_drag - f("schiller-naumann", 50.0, 0.0).f_drag).abs() < 1e-12
+    );
+    assert!((f("hill-koch-ladd", 0.2, 0.0).f_drag - f("oseen", 0.2, 0.0).f_drag).abs() < 1e-12);
+    // Tenneti's isolated-sphere term is Schiller–Naumann.
+    let t = closures::correlations::dense::tenneti_total(40.0, 1e-12);
+    assert!((t - f("schiller-naumann", 40.0, 0.0).f_drag).abs() < 1e-3);
+    // Ergun through β: F = 150φ/(18ε²) + 1.75 Re_s/(18ε²).
+    let v = f("ergun", 10.0, 0.5);
+    assert!((v.f_drag - (150.0 * 0.5 / 18.0 + 1.75 * 10.0 / 18.0) / 0.25).abs() < 1e-12);
+}
+
+#[test]
+fn continuity_across_piecewise_boundaries() {
+    let jump = |name: &str, re: f64| {
+        let (a, b) = (
+            f(name, re * (1.0 - 1e-9), 0.0).f_drag,
+            f(name, re * (1.0 + 1e-9), 0.0).f_drag,
+        );
+        (a / b - 1.0).abs()
+    };
+    // The published fits are continuous to within their rounding.
+    for re in [0.01, 20.0, 260.0] {
+        assert!(
+            jump("clift-grace-weber", re) < 1e-2,
+            "CGW at {re}: {}",
+            jump("clift-grace-weber", re)
+        );
+    }
+    assert!(jump("schiller-naumann", 1000.0) < 1e-2);
+    // HKL is continuous by construction at its transition Reynolds number.
+    for phi in [0.05, 0.2, 0.45] {
+        let mut prev = f("hill-koch-ladd", 0.0, phi).f_drag;
+        for k in 1..4000 {
+            let v = f("hill-koch-ladd", k as f64 * 0.25, phi).f_drag;
+            assert!(
+                (v - prev).abs() < 0.02 * prev,
+                "HKL phi = {phi} jump at Re = {}",
+                k as f64 * 0.25
+            );
+            prev = v;
+        }
+    }
+    // The rotating-sphere fit at Re_ω = 32.
+    let m = correlations::torque_model("rotating-sphere").unwrap();
+    let (a, b) = (
+        m.evaluate(32.0 - 1e-9).unwrap().t_ratio,
+        m.evaluate(32.0 + 1e-9).unwrap().t_ratio,
+    );
+    assert!((a / b - 1.0).abs() < 2e-3);
+    // The Gidaspow blend is continuous where the switched law jumps.
+    let (a, b) = (
+        f("gidaspow-blend", 20.0, 0.2 - 1e-9).f_drag,
+        f("gidaspow-blend", 20.0, 0.2 + 1e-9).f_drag,
+    );
+    assert!((a / b - 1.0).abs() < 1e-6);
+}
+
+#[test]
+fn out_of_range_is_flagged_and_invalid_input_rejected() {
+    assert!(f("tenneti", 20.0, 0.3).in_range);
+    assert!(!f("tenneti", 20.0, 0.6).in_range);
+    assert!(!f("tenneti", 500.0, 0.3).in_range);
+    assert!(!f("stokes", 5.0, 0.0).in_range);
+    let m = correlations::drag_model("beetstra").unwrap();
+    assert!(matches!(
+        m.evaluate(10.0, 1.0),
+        Err(Error::InvalidInput { name: "phi", .. })
+    ));
+    assert!(matches!(
+        m.evaluate(-1.0, 0.2),
+        Err(Error::InvalidInput { name: "re", .. })
+    ));
+    assert!(matches!(
+        m.evaluate(f64::NAN, 0.2),
+        Err(Error::InvalidInput { .. })
+    ));
+    let sn = correlations::drag_model("schiller-naumann").unwrap();
+    assert!(matches!(
+        sn.evaluate(10.0, 0.2),
+        Err(Error::SingleParticleOnly { .. })
+    ));
+    let e = correlations::drag_model("nope").err().unwrap().to_string();
+    assert!(
+        e.contains("beetstra") && e.contains("schiller-naumann"),
+        "{e}"
+    );
+    let saffman = correlations::lift_model("saffman").unwrap();
+    assert!(
+        saffman
+            .evaluate(LiftInputs {
+                re: 0.1,
+                re_shear: 0.5,
+                re_spin: 0.0
+            })
+            .unwrap()
+            .in_range
+    );
+    assert!(
+        !saffman
+            .evaluate(LiftInputs {
+                re: 10.0,
+                re_shear: 0.5,
+                re_spin: 0.0
+            })
+            .unwrap()
+            .in_range
+    );
+    let gunn = correlations::nusselt_model("gunn").unwrap();
+    assert!(gunn.evaluate(10.0, -1.0, 0.3).is_err());
+}
+
+#[test]
+fn nusselt_conduction_limit_is_two() {
+    for m in correlations::nusselt_models() {
+        let v = m.evaluate(0.0, 0.7, 0.0).unwrap();
+        assert!((v.nu - 2.0).abs() < 1e-12, "{}: {}", m.info.name, v.nu);
+    }
+    // Ranz–Marshall at Re 100, Pr 0.7: 2 + 0.6·10·0.7^(1/3)
+    let v = correlations::nusselt_model("ranz-marshall")
+        .unwrap()
+        .evaluate(100.0, 0.7, 0.0)
+        .unwrap();
+    assert!((v.nu - (2.0 + 6.0 * 0.7f64.cbrt())).abs() < 1e-12);
+}
+
+#[test]
+fn lift_and_torque_limits() {
+    let x = LiftInputs {
+        re: 1e-6,
+        re_shear: 0.3,
+        re_spin: 0.2,
+    };
+    let saffman = correlations::lift_model("saffman")
+        .unwrap()
+        .evaluate(x)
+        .unwrap()
+        .f_lift;
+    let mei = correlations::lift_model("saffman-mei")
+        .unwrap()
+        .evaluate(x)
+        .unwrap()
+        .f_lift;
+    assert!((mei / saffman - 1.0).abs() < 1e-3);
+    let rk = correlations::lift_model("rubinow-keller")
+        .unwrap()
+        .evaluate(x)
+        .unwrap()
+        .f_lift;
+    assert!((rk - 0.2 / 24.0).abs() < 1e-15);
+    for name in ["oesterle-bui-dinh", "loth-spin"] {
+        let v = correlations::lift_model(name)
+            .unwrap()
+            .evaluate(x)
+            .unwrap()
+            .f_lift;
+        assert!((v / rk - 1.0).abs() < 1e-3, "{name}: {v} vs {rk}");
+    }
+    let t = correlations::torque_model("rotating-sphere")
+        .unwrap()
+        .evaluate(10.0)
+        .unwrap();
+    assert_eq!(t.t_ratio, 1.0);
+    assert!((t.c_r.unwrap() - 64.0 * std::f64::consts::PI / 10.0).abs() < 1e-12);
+}
+
+fn synthetic(theta: &[f64], noise: f64, seed: u64) -> Vec<DataPoint> {
+    use closures::fit::ParametricLaw;
+    let mut rng = StdRng::seed_from_u64(seed);
+    let normal = Normal::new(0.0, noise.max(1e-300)).unwrap();
+    let mut data = Vec::new();
+    for phi in [0.1, 0.2, 0.3, 0.4, 0.5] {
+        for re in [0.5, 5.0, 20.0, 50.0, 100.0, 200.0, 300.0] {
+            let exact = TennetiForm.value(re, phi, theta);
+            let value = exact
+                * (1.0
+                    + if noise > 0.0 {
+                        normal.sample(&mut rng)
+                    } else {
+                        0.0
+                    });
+            data.push(DataPoint {
+                re,
+                phi,
+                value,
+                weight: 1.0,
+            });
+        }
+    }
+    data
+}
+
+#[test]
+fn fit_recovers_known_coefficients_within_standard_errors() {
+    let truth = [6.5, 0.3, 1.1, 0.5];
+    // Exact data: recovered to round-off.
+    let r = fit(&TennetiForm, &synthetic(&truth, 0.0, 1), Force::Total).unwrap();
+    for (p, t) in r.parameters.iter().zip(&truth) {
+        assert!((p - t).abs() < 1e-6, "{:?}", r.parameters);
+    }
+    // 2 % noise, several seeds: each coefficient within 3 standard errors of the truth.
+    for seed in 1..=5 {
+        let r = fit(&TennetiForm, &synthetic(&truth, 0.02, seed), Force::Total).unwrap();
+        for k in 0..4 {
+            let dev = (r.parameters[k] - truth[k]).abs();
+            assert!(
+                dev <= 3.0 * r.standard_errors[k],
+                "seed {seed} {}: {} ± {} vs {}",
+                r.names[k],
+                r.parameters[k],
+                r.standard_errors[k],
+                truth[k]
+            );
+        }
+        assert!(r.rms_relative_error < 0.03 && r.rms_relative_error > 0.01);
+        // The comparison covers every dense law; the original Tenneti fit is close to these data.
+        assert_eq!(
+            r.comparison.len(),
+            correlations::drag_models()
+                .iter()
+                .filter(|m| m.info.kind == Kind::DenseDrag)
+                .count()
+        );
+        let tenneti = r.comparison.iter().find(|c| c.model == "tenneti").unwrap();
+        assert!(tenneti.mean_relative_error < 0.15, "{tenneti:?}");
+    }
+    assert!(fit(&TennetiForm, &synthetic(&truth, 0.0, 1)[..3], Force::Total).is_err());
+}
+
+#[test]
+fn reports_are_written() {
+    let dir = std::env::temp_dir().join(format!("closures-report-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut t = Table::new(&["re", "cd"]);
+    for re in [1.0, 10.0, 100.0] {
+        t.push(vec![Some(re), f("schiller-naumann", re, 0.0).cd])
+            .unwrap();
+    }
+    assert!(t.push(vec![None]).is_err());
+    assert_eq!(t.to_csv().lines().count(), 4);
+    assert!(t.to_markdown(4).contains("| re | cd |"));
+    let series: Vec<Series> = ["stokes", "schiller-naumann"]
+        .iter()
+        .map(|n| Series {
+            label: n.to_string(),
+            points: (0..50)
+                .map(|k| 10f64.powf(-1.0 + k as f64 * 0.08))
+                .map(|re| (re, f(n, re, 0.0).cd.unwrap()))
+                .collect(),
+            markers: false,
+        })
+        .collect();
+    let path = dir.join("cd.svg");
+    log_log_plot(&path, "Cd", "Re", "Cd", &series).unwrap();
+    let svg = std::fs::read_to_string(&path).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("schiller-naumann"));
+}
