@@ -1,0 +1,36 @@
+//! Typed errors naming the parameter and its allowed range.
+
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    #[error("invalid parameter `{name}` = {value}: allowed {allowed}")]
+    InvalidParameter { name: &'static str, value: f64, allowed: String },
+    #[error(
+        "time step dt = {dt:.3e} s cannot resolve the stiffest contact: limit {limit:.3e} s \
+         ({basis}); use a smaller dt or let the solver choose it"
+    )]
+    TimeStepTooLarge { dt: f64, limit: f64, basis: String },
+    #[error("particle {index} at ({:.4e}, {:.4e}, {:.4e}) m is outside the periodic box", position[0], position[1], position[2])]
+    OutsideBox { index: usize, position: [f64; 3] },
+    #[error("non-finite {field} of particle {index} at step {step}")]
+    NonFinite { field: &'static str, index: usize, step: u64 },
+    #[error(transparent)]
+    Io(#[from] std::io::Error),
+}
+
+pub type Result<T> = std::result::Result<T, Error>;
+
+pub(crate) fn positive(name: &'static str, v: f64) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter { name, value: v, allowed: "a finite value > 0".into() })
+    }
+}
+
+pub(crate) fn in_range(name: &'static str, v: f64, lo: f64, hi: f64, text: &str) -> Result<()> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(Error::InvalidParameter { name, value: v, allowed: text.into() })
+    }
+}

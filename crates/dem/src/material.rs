@@ -1,0 +1,111 @@
+//! Materials and the effective (pair) properties of a contact.
+//!
+//! 1/E* = (1 − ν₁²)/E₁ + (1 − ν₂²)/E₂, 1/G* = 2(2 − ν₁)(1 + ν₁)/E₁ + 2(2 − ν₂)(1 + ν₂)/E₂,
+//! R* = R₁R₂/(R₁ + R₂), m* = m₁m₂/(m₁ + m₂); against a wall R* = R, m* = m.
+
+use crate::error::{in_range, positive, Result};
+use serde::Serialize;
+
+/// A particle or wall material. SI units.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Material {
+    /// ρ (kg/m³).
+    pub density: f64,
+    /// Young's modulus E (Pa).
+    pub young: f64,
+    /// Poisson ratio ν.
+    pub poisson: f64,
+    /// Normal coefficient of restitution e (0, 1].
+    pub restitution: f64,
+    /// Sliding (Coulomb) friction μ.
+    pub friction: f64,
+    /// Rolling-resistance coefficient μ_r (constant-torque model).
+    pub rolling_friction: f64,
+    /// Thermal conductivity k (W/(m K)).
+    pub conductivity: f64,
+    /// Specific heat capacity c (J/(kg K)).
+    pub heat_capacity: f64,
+}
+
+impl Default for Material {
+    /// Glass-like: ρ 2500, E 1e7 (softened), ν 0.3, e 0.5, μ 0.3.
+    fn default() -> Self {
+        Material {
+            density: 2500.0,
+            young: 1e7,
+            poisson: 0.3,
+            restitution: 0.5,
+            friction: 0.3,
+            rolling_friction: 0.0,
+            conductivity: 1.0,
+            heat_capacity: 840.0,
+        }
+    }
+}
+
+impl Material {
+    pub fn validate(&self) -> Result<()> {
+        positive("density", self.density)?;
+        positive("young", self.young)?;
+        in_range("poisson", self.poisson, -1.0, 0.5, "-1 < nu <= 0.5")?;
+        in_range("restitution", self.restitution, 1e-6, 1.0, "0 < e <= 1")?;
+        in_range("friction", self.friction, 0.0, f64::INFINITY, "mu >= 0")?;
+        in_range("rolling_friction", self.rolling_friction, 0.0, f64::INFINITY, "mu_r >= 0")?;
+        positive("conductivity", self.conductivity)?;
+        positive("heat_capacity", self.heat_capacity)?;
+        Ok(())
+    }
+
+    /// Shear modulus G = E / (2(1 + ν)).
+    pub fn shear_modulus(&self) -> f64 {
+        self.young / (2.0 * (1.0 + self.poisson))
+    }
+
+    /// Rayleigh-wave time of a sphere of radius r (s):
+    /// t_R = π r √(ρ/G) / (0.1631 ν + 0.8766).
+    pub fn rayleigh_time(&self, radius: f64) -> f64 {
+        std::f64::consts::PI * radius * (self.density / self.shear_modulus()).sqrt() / (0.1631 * self.poisson + 0.8766)
+    }
+}
+
+/// Effective properties of a material pair (mixing rules above). The restitution and
+/// friction of a pair are the minimum of the two (a common convention; LIGGGHTS asks
+/// for the pair value explicitly).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PairMaterial {
+    pub e_star: f64,
+    pub g_star: f64,
+    pub restitution: f64,
+    pub friction: f64,
+    pub rolling_friction: f64,
+    /// β = ln e / √(ln² e + π²) (≤ 0).
+    pub damping_ratio: f64,
+}
+
+impl PairMaterial {
+    pub fn new(a: &Material, b: &Material) -> Self {
+        let e_star = 1.0 / ((1.0 - a.poisson * a.poisson) / a.young + (1.0 - b.poisson * b.poisson) / b.young);
+        let g_star = 1.0
+            / (2.0 * (2.0 - a.poisson) * (1.0 + a.poisson) / a.young + 2.0 * (2.0 - b.poisson) * (1.0 + b.poisson) / b.young);
+        let restitution = a.restitution.min(b.restitution);
+        let ln_e = restitution.ln();
+        PairMaterial {
+            e_star,
+            g_star,
+            restitution,
+            friction: a.friction.min(b.friction),
+            rolling_friction: a.rolling_friction.min(b.rolling_friction),
+            damping_ratio: ln_e / (ln_e * ln_e + std::f64::consts::PI.powi(2)).sqrt(),
+        }
+    }
+}
+
+/// R* of two radii (a wall: pass `f64::INFINITY`).
+pub fn effective_radius(r1: f64, r2: f64) -> f64 {
+    if r2.is_infinite() { r1 } else { r1 * r2 / (r1 + r2) }
+}
+
+/// m* of two masses (a wall: pass `f64::INFINITY`).
+pub fn effective_mass(m1: f64, m2: f64) -> f64 {
+    if m2.is_infinite() { m1 } else { m1 * m2 / (m1 + m2) }
+}

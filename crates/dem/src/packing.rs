@@ -1,0 +1,102 @@
+//! Random packings in a fully periodic box, for resolved-particle drag calibration.
+//!
+//! Growth algorithm: N centres are placed at random, the radii are grown step by step
+//! towards `R (1 + gap / d)` while a frictionless, heavily damped DEM relaxes the
+//! overlaps, then relaxed until no two inflated spheres overlap. Shrinking back to R
+//! leaves every surface gap ≥ `min_gap` (m) with the exact solid fraction requested.
+
+use crate::contact::{ContactModel, Hooke, HookeStiffness};
+use crate::error::{in_range, positive, Error, Result};
+use crate::material::Material;
+use crate::neighbour::separation;
+use crate::system::{DemParams, DemSystem};
+use rand::{rngs::StdRng, Rng, SeedableRng};
+use std::io::Write;
+
+/// Sphere centres (m) and the common radius (m) of a periodic packing.
+#[derive(Clone, Debug)]
+pub struct Packing {
+    pub box_length: f64,
+    pub radius: f64,
+    pub centres: Vec<[f64; 3]>,
+}
+
+impl Packing {
+    /// Smallest surface gap (m) over all pairs (minimum image).
+    pub fn min_gap(&self) -> f64 {
+        let per = [Some(self.box_length); 3];
+        let mut g = f64::INFINITY;
+        for i in 0..self.centres.len() {
+            for j in i + 1..self.centres.len() {
+                let d = separation(self.centres[i], self.centres[j], &per);
+                g = g.min((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - 2.0 * self.radius);
+            }
+        }
+        g
+    }
+
+    pub fn solid_fraction(&self) -> f64 {
+        self.centres.len() as f64 * 4.0 / 3.0 * std::f64::consts::PI * self.radius.powi(3) / self.box_length.powi(3)
+    }
+
+    /// CSV `x,y,z,radius` with a header line (the format the IBM random arrays read).
+    pub fn write_csv(&self, path: &std::path::Path) -> Result<()> {
+        let mut f = std::io::BufWriter::new(std::fs::File::create(path)?);
+        writeln!(f, "x,y,z,radius")?;
+        for c in &self.centres {
+            writeln!(f, "{},{},{},{}", c[0], c[1], c[2], self.radius)?;
+        }
+        Ok(())
+    }
+}
+
+/// N equal spheres of radius `radius` in a periodic cube at solid fraction `phi`, every
+/// surface gap at least `min_gap`.
+pub fn periodic(n: usize, radius: f64, phi: f64, min_gap: f64, seed: u64) -> Result<Packing> {
+    positive("radius", radius)?;
+    in_range("phi", phi, 1e-6, 0.55, "0 < phi <= 0.55 (the growth method jams near random close packing)")?;
+    in_range("min_gap", min_gap, 0.0, radius, "0 <= gap <= R")?;
+    if n < 2 {
+        return Err(Error::InvalidParameter { name: "n", value: n as f64, allowed: ">= 2".into() });
+    }
+    let box_length = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / phi).cbrt();
+    let inflated = radius + 0.5 * min_gap;
+    let mut rng = StdRng::seed_from_u64(seed);
+    let material = Material { restitution: 0.1, friction: 0.0, ..Material::default() };
+    let params = DemParams {
+        contact: ContactModel::Hooke(Hooke { stiffness: HookeStiffness::ContactTime(1.0) }),
+        time_step: Some(0.05),
+        periodic: [Some(box_length); 3],
+        skin: 0.3 * inflated,
+        ..Default::default()
+    };
+    let mut sys = DemSystem::new(vec![material], params)?;
+    for _ in 0..n {
+        let x = [0; 3].map(|_| rng.random_range(0.0..box_length));
+        sys.add_particle(x, [0.0; 3], 0.05 * inflated, 0)?;
+    }
+    sys.initialise()?;
+    // Grow the radii over 400 stages, relaxing 20 steps at each.
+    let stages = 400;
+    for s in 1..=stages + 200 {
+        let r = inflated * (0.05 + 0.95 * (s as f64 / stages as f64).min(1.0));
+        for v in &mut sys.particles.radius {
+            *v = r;
+        }
+        sys.rebuild_neighbours();
+        for _ in 0..20 {
+            sys.step()?;
+        }
+        // Remove kinetic energy (quench) so the packing relaxes rather than rattles.
+        for v in &mut sys.particles.velocity {
+            *v = [0.0; 3];
+        }
+        if s >= stages {
+            let p = Packing { box_length, radius: inflated, centres: sys.particles.position.clone() };
+            if p.min_gap() >= -1e-9 * radius {
+                return Ok(Packing { box_length, radius, centres: p.centres });
+            }
+        }
+    }
+    Err(Error::InvalidParameter { name: "phi", value: phi, allowed: "a fraction the growth relaxation reaches with this gap (try a smaller gap or phi)".into() })
+}

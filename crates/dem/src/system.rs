@@ -1,0 +1,644 @@
+//! A DEM system: particles, walls, the contact law, neighbour lists and the
+//! velocity-Verlet integrator.
+//!
+//! One step (`DemSystem::step`): half kick → drift (periodic wrap) → neighbour-list
+//! check → forces (contacts with their tangential history, rolling resistance, walls,
+//! conduction, gravity, external forces) → half kick → temperatures. Contact forces are
+//! evaluated with the half-step velocities.
+
+use crate::contact::{ContactGeometry, ContactModel};
+use crate::error::{positive, Error, Result};
+use crate::heat::{self, ConductionModel};
+use crate::hertz;
+use crate::material::{effective_mass, effective_radius, Material, PairMaterial};
+use crate::neighbour::{separation, Neighbour, NeighbourList, Periodicity};
+use crate::wall::Wall;
+use rayon::prelude::*;
+
+/// History of a directed contact (i, j) or (particle, wall).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ContactState {
+    /// Tangential spring displacement (m), kept in the tangent plane.
+    pub shear: [f64; 3],
+    pub in_contact: bool,
+    /// Time since first contact (s).
+    pub age: f64,
+    /// Elastic Hertz contact time and largest contact radius predicted at first contact.
+    pub impact_time: f64,
+    pub impact_radius: f64,
+}
+
+/// A caller's per-particle forcing (gravity, buoyancy, fluid drag from `closures` …).
+pub trait ExternalForces: Sync + Send {
+    /// Add force (N), torque (N m) and heat rate (W) on particle `index`.
+    fn add(&self, index: usize, view: ParticleView, force: &mut [f64; 3], torque: &mut [f64; 3], heat: &mut f64);
+}
+
+/// Read-only state of one particle handed to [`ExternalForces`].
+#[derive(Clone, Copy, Debug)]
+pub struct ParticleView {
+    pub position: [f64; 3],
+    pub velocity: [f64; 3],
+    pub angular_velocity: [f64; 3],
+    pub radius: f64,
+    pub mass: f64,
+    pub temperature: f64,
+}
+
+/// Parameters of a DEM system. SI units.
+#[derive(Clone, Copy, Debug)]
+pub struct DemParams {
+    pub contact: ContactModel,
+    /// Δt (s); `None` chooses `time_step_fraction` of the contact time scale.
+    pub time_step: Option<f64>,
+    /// Fraction of the time scale (Rayleigh time for Hertz, contact duration for Hooke)
+    /// used when Δt is chosen automatically.
+    pub time_step_fraction: f64,
+    /// Verlet skin (m); 0 chooses 0.2 × the smallest radius.
+    pub skin: f64,
+    pub periodic: Periodicity,
+    pub gravity: [f64; 3],
+    pub conduction: Option<ConductionModel>,
+}
+
+impl Default for DemParams {
+    fn default() -> Self {
+        DemParams {
+            contact: ContactModel::default(),
+            time_step: None,
+            time_step_fraction: 0.1,
+            skin: 0.0,
+            periodic: [None; 3],
+            gravity: [0.0; 3],
+            conduction: None,
+        }
+    }
+}
+
+/// Largest accepted fraction of the time scale for a user Δt (LIGGGHTS recommends at
+/// most 20 % of the Rayleigh time; linear contacts want ≥ 10 steps per contact).
+pub const MAX_TIME_STEP_FRACTION: f64 = 0.2;
+
+/// Particles in structure-of-arrays form.
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    pub position: Vec<[f64; 3]>,
+    pub velocity: Vec<[f64; 3]>,
+    pub angular_velocity: Vec<[f64; 3]>,
+    pub radius: Vec<f64>,
+    pub mass: Vec<f64>,
+    pub inertia: Vec<f64>,
+    pub material: Vec<usize>,
+    pub temperature: Vec<f64>,
+}
+
+impl Particles {
+    pub fn len(&self) -> usize {
+        self.position.len()
+    }
+    pub fn is_empty(&self) -> bool {
+        self.position.is_empty()
+    }
+}
+
+pub struct DemSystem {
+    pub particles: Particles,
+    materials: Vec<Material>,
+    pairs: Vec<PairMaterial>,
+    walls: Vec<Wall>,
+    wall_state: Vec<ContactState>,
+    params: DemParams,
+    list: NeighbourList,
+    force: Vec<[f64; 3]>,
+    torque: Vec<[f64; 3]>,
+    heat: Vec<f64>,
+    external: Option<Box<dyn ExternalForces>>,
+    dt: f64,
+    time: f64,
+    steps: u64,
+    initialised: bool,
+}
+
+/// Particles per parallel task in the force loop.
+const CHUNK: usize = 256;
+
+#[inline(always)]
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+#[inline(always)]
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+#[inline(always)]
+fn axpy(a: f64, x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
+    [a * x[0] + y[0], a * x[1] + y[1], a * x[2] + y[2]]
+}
+#[inline(always)]
+fn scale(a: f64, x: [f64; 3]) -> [f64; 3] {
+    [a * x[0], a * x[1], a * x[2]]
+}
+#[inline(always)]
+fn norm(a: [f64; 3]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// The force, torque and heat on one side of a contact.
+struct ContactOutput {
+    force: [f64; 3],
+    torque: [f64; 3],
+    heat: f64,
+}
+
+/// Everything a contact evaluation reads about the two sides.
+struct Side {
+    velocity: [f64; 3],
+    angular_velocity: [f64; 3],
+    radius: f64,
+    temperature: f64,
+}
+
+impl DemSystem {
+    pub fn new(materials: Vec<Material>, params: DemParams) -> Result<Self> {
+        if materials.is_empty() {
+            return Err(Error::InvalidParameter { name: "materials", value: 0.0, allowed: "at least one material".into() });
+        }
+        for m in &materials {
+            m.validate()?;
+        }
+        positive("time_step_fraction", params.time_step_fraction)?;
+        if let Some(dt) = params.time_step {
+            positive("time_step", dt)?;
+        }
+        if params.skin != 0.0 {
+            positive("skin", params.skin)?;
+        }
+        for (k, l) in params.periodic.iter().enumerate() {
+            if let Some(l) = l {
+                positive(["periodic x length", "periodic y length", "periodic z length"][k], *l)?;
+            }
+        }
+        let nm = materials.len();
+        let pairs = (0..nm * nm).map(|k| PairMaterial::new(&materials[k / nm], &materials[k % nm])).collect();
+        Ok(DemSystem {
+            particles: Particles::default(),
+            materials,
+            pairs,
+            walls: Vec::new(),
+            wall_state: Vec::new(),
+            params,
+            list: NeighbourList::default(),
+            force: Vec::new(),
+            torque: Vec::new(),
+            heat: Vec::new(),
+            external: None,
+            dt: 0.0,
+            time: 0.0,
+            steps: 0,
+            initialised: false,
+        })
+    }
+
+    /// Add a sphere; returns its index.
+    pub fn add_particle(&mut self, position: [f64; 3], velocity: [f64; 3], radius: f64, material: usize) -> Result<usize> {
+        positive("radius", radius)?;
+        if material >= self.materials.len() {
+            return Err(Error::InvalidParameter { name: "material", value: material as f64, allowed: format!("0..{}", self.materials.len()) });
+        }
+        let index = self.particles.len();
+        let mut p = position;
+        for k in 0..3 {
+            if let Some(l) = self.params.periodic[k] {
+                if !(0.0..l).contains(&p[k]) {
+                    p[k] = p[k].rem_euclid(l);
+                }
+            }
+            if !position[k].is_finite() || !velocity[k].is_finite() {
+                return Err(Error::NonFinite { field: "position or velocity", index, step: self.steps });
+            }
+        }
+        let m = &self.materials[material];
+        let mass = m.density * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3);
+        let ps = &mut self.particles;
+        ps.position.push(p);
+        ps.velocity.push(velocity);
+        ps.angular_velocity.push([0.0; 3]);
+        ps.radius.push(radius);
+        ps.mass.push(mass);
+        ps.inertia.push(0.4 * mass * radius * radius);
+        ps.material.push(material);
+        ps.temperature.push(300.0);
+        self.initialised = false;
+        Ok(index)
+    }
+
+    pub fn add_wall(&mut self, wall: Wall) -> Result<()> {
+        let n = norm(wall.normal);
+        if !(n > 0.0) || wall.material >= self.materials.len() {
+            return Err(Error::InvalidParameter { name: "wall", value: n, allowed: "a non-zero normal and a known material".into() });
+        }
+        self.walls.push(Wall { normal: scale(1.0 / n, wall.normal), ..wall });
+        self.initialised = false;
+        Ok(())
+    }
+
+    pub fn set_external_forces(&mut self, external: Box<dyn ExternalForces>) {
+        self.external = Some(external);
+    }
+
+    pub fn time_step(&self) -> f64 {
+        self.dt
+    }
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+    pub fn neighbour_builds(&self) -> u64 {
+        self.list.builds
+    }
+    pub fn walls(&self) -> &[Wall] {
+        &self.walls
+    }
+
+    /// Particle–particle contacts in touch (each pair once) and particle–wall contacts.
+    pub fn contact_count(&self) -> (usize, usize) {
+        (self.list.entries.iter().filter(|e| e.state.in_contact).count() / 2, self.wall_state.iter().filter(|s| s.in_contact).count())
+    }
+
+    /// Rebuild the neighbour lists now (needed after radii change, e.g. while growing a packing).
+    pub fn rebuild_neighbours(&mut self) {
+        self.rebuild_list();
+    }
+
+    /// Translational plus rotational kinetic energy (J).
+    pub fn kinetic_energy(&self) -> f64 {
+        let p = &self.particles;
+        (0..p.len())
+            .map(|i| 0.5 * p.mass[i] * dot(p.velocity[i], p.velocity[i]) + 0.5 * p.inertia[i] * dot(p.angular_velocity[i], p.angular_velocity[i]))
+            .sum()
+    }
+
+    /// The shortest contact time scale among the particle types present, and its basis.
+    fn time_scale(&self) -> (f64, String) {
+        let p = &self.particles;
+        let mut best = (f64::INFINITY, String::new());
+        for i in 0..p.len() {
+            let mi = p.material[i];
+            let rayleigh = self.materials[mi].rayleigh_time(p.radius[i]);
+            // Pair with an identical particle, and with a wall of each wall material.
+            let mut partners = vec![(mi, p.radius[i], p.mass[i])];
+            partners.extend(self.walls.iter().map(|w| (w.material, f64::INFINITY, f64::INFINITY)));
+            for (mj, rj, mj_mass) in partners {
+                let pair = &self.pairs[mi * self.materials.len() + mj];
+                let (t, basis) = self.params.contact.law().time_scale(pair, effective_radius(p.radius[i], rj), effective_mass(p.mass[i], mj_mass), rayleigh);
+                if t < best.0 {
+                    best = (t, basis.to_string());
+                }
+            }
+        }
+        best
+    }
+
+    /// Check or choose Δt, build the neighbour list and evaluate the initial forces.
+    pub fn initialise(&mut self) -> Result<()> {
+        let n = self.particles.len();
+        if n == 0 {
+            return Err(Error::InvalidParameter { name: "particles", value: 0.0, allowed: "at least one particle".into() });
+        }
+        let (scale_t, basis) = self.time_scale();
+        self.dt = match self.params.time_step {
+            Some(dt) => {
+                let limit = MAX_TIME_STEP_FRACTION * scale_t;
+                if dt > limit {
+                    return Err(Error::TimeStepTooLarge { dt, limit, basis: format!("{:.0} % of the {basis}, {scale_t:.3e} s", 100.0 * MAX_TIME_STEP_FRACTION) });
+                }
+                dt
+            }
+            None => self.params.time_step_fraction.min(MAX_TIME_STEP_FRACTION) * scale_t,
+        };
+        if self.params.skin == 0.0 {
+            self.params.skin = 0.2 * self.particles.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+        }
+        self.wall_state = vec![ContactState::default(); n * self.walls.len()];
+        self.force = vec![[0.0; 3]; n];
+        self.torque = vec![[0.0; 3]; n];
+        self.heat = vec![0.0; n];
+        self.rebuild_list();
+        self.initialised = true;
+        self.compute_forces(0.0);
+        Ok(())
+    }
+
+    fn conduction_range(&self) -> f64 {
+        // Rong–Horio acts through the gap, out to a fluid lens of 1.2 R_max.
+        match self.params.conduction {
+            Some(ConductionModel::RongHorio { .. }) => 0.2,
+            _ => 0.0,
+        }
+    }
+
+    fn rebuild_list(&mut self) {
+        let range = self.conduction_range();
+        self.list.build(&self.particles.position, &self.particles.radius, self.params.skin, &self.params.periodic, range);
+    }
+
+    /// Advance one velocity-Verlet step.
+    pub fn step(&mut self) -> Result<()> {
+        if !self.initialised {
+            self.initialise()?;
+        }
+        let dt = self.dt;
+        self.kick(0.5 * dt);
+        self.drift(dt);
+        if self.list.needs_rebuild(&self.particles.position, self.params.skin, &self.params.periodic) {
+            self.rebuild_list();
+        }
+        self.compute_forces(dt);
+        self.kick(0.5 * dt);
+        self.exchange_heat(dt);
+        self.time += dt;
+        self.steps += 1;
+        Ok(())
+    }
+
+    /// Check every particle's state for NaN/Inf (cheap enough to call every N steps).
+    pub fn check_finite(&self) -> Result<()> {
+        let p = &self.particles;
+        for i in 0..p.len() {
+            for (field, v) in [("position", p.position[i]), ("velocity", p.velocity[i]), ("angular velocity", p.angular_velocity[i])] {
+                if v.iter().any(|x| !x.is_finite()) {
+                    return Err(Error::NonFinite { field, index: i, step: self.steps });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn kick(&mut self, h: f64) {
+        let p = &mut self.particles;
+        let (force, torque) = (&self.force, &self.torque);
+        p.velocity
+            .par_iter_mut()
+            .zip(p.angular_velocity.par_iter_mut())
+            .zip(p.mass.par_iter().zip(p.inertia.par_iter()))
+            .enumerate()
+            .for_each(|(i, ((v, w), (m, inertia)))| {
+                *v = axpy(h / m, force[i], *v);
+                *w = axpy(h / inertia, torque[i], *w);
+            });
+    }
+
+    fn drift(&mut self, dt: f64) {
+        let periodic = self.params.periodic;
+        let p = &mut self.particles;
+        p.position.par_iter_mut().zip(p.velocity.par_iter()).for_each(|(x, v)| {
+            *x = axpy(dt, *v, *x);
+            for k in 0..3 {
+                if let Some(l) = periodic[k] {
+                    if x[k] < 0.0 || x[k] >= l {
+                        x[k] = x[k].rem_euclid(l);
+                    }
+                }
+            }
+        });
+    }
+
+    fn exchange_heat(&mut self, dt: f64) {
+        if self.params.conduction.is_none() {
+            return;
+        }
+        let p = &mut self.particles;
+        for i in 0..p.len() {
+            let c = self.materials[p.material[i]].heat_capacity;
+            p.temperature[i] += dt * self.heat[i] / (p.mass[i] * c);
+        }
+    }
+
+    /// Forces, torques and heat rates from all contacts, walls and body forces. `dt` is
+    /// the step over which the tangential histories and contact ages advance.
+    fn compute_forces(&mut self, dt: f64) {
+        let n = self.particles.len();
+        let nw = self.walls.len();
+        // Split the neighbour entries and wall states into per-chunk slices.
+        let mut entry_chunks: Vec<&mut [Neighbour]> = Vec::with_capacity(n.div_ceil(CHUNK));
+        let mut rest: &mut [Neighbour] = &mut self.list.entries;
+        let mut consumed = 0;
+        for c in 0..n.div_ceil(CHUNK) {
+            let end = self.list.offsets[((c + 1) * CHUNK).min(n)];
+            let (head, tail) = rest.split_at_mut(end - consumed);
+            entry_chunks.push(head);
+            rest = tail;
+            consumed = end;
+        }
+        let ctx = ForceContext {
+            particles: &self.particles,
+            materials: &self.materials,
+            pairs: &self.pairs,
+            walls: &self.walls,
+            params: &self.params,
+            offsets: &self.list.offsets,
+            external: self.external.as_deref(),
+            dt,
+        };
+        let wall_chunk = (CHUNK * nw).max(1);
+        let wall_states: Vec<&mut [ContactState]> = if nw > 0 {
+            self.wall_state.chunks_mut(wall_chunk).collect()
+        } else {
+            (0..entry_chunks.len()).map(|_| &mut [][..]).collect()
+        };
+        self.force
+            .par_chunks_mut(CHUNK)
+            .zip(self.torque.par_chunks_mut(CHUNK))
+            .zip(self.heat.par_chunks_mut(CHUNK))
+            .zip(entry_chunks.into_par_iter())
+            .zip(wall_states.into_par_iter())
+            .enumerate()
+            .for_each(|(c, ((((f, t), q), entries), walls))| ctx.chunk(c * CHUNK, f, t, q, entries, walls));
+    }
+}
+
+struct ForceContext<'a> {
+    particles: &'a Particles,
+    materials: &'a [Material],
+    pairs: &'a [PairMaterial],
+    walls: &'a [Wall],
+    params: &'a DemParams,
+    offsets: &'a [usize],
+    external: Option<&'a dyn ExternalForces>,
+    dt: f64,
+}
+
+impl ForceContext<'_> {
+    #[allow(clippy::too_many_arguments)]
+    fn chunk(&self, first: usize, f: &mut [[f64; 3]], t: &mut [[f64; 3]], q: &mut [f64], entries: &mut [Neighbour], walls: &mut [ContactState]) {
+        let p = self.particles;
+        let nw = self.walls.len();
+        let base = self.offsets[first];
+        for (k, ((fi, ti), qi)) in f.iter_mut().zip(t.iter_mut()).zip(q.iter_mut()).enumerate() {
+            let i = first + k;
+            let mi = p.material[i];
+            *fi = scale(p.mass[i], self.params.gravity);
+            *ti = [0.0; 3];
+            *qi = 0.0;
+            let me = Side { velocity: p.velocity[i], angular_velocity: p.angular_velocity[i], radius: p.radius[i], temperature: p.temperature[i] };
+            for e in &mut entries[self.offsets[i] - base..self.offsets[i + 1] - base] {
+                let j = e.j as usize;
+                let d = separation(p.position[i], p.position[j], &self.params.periodic);
+                let r = norm(d);
+                let other = Side { velocity: p.velocity[j], angular_velocity: p.angular_velocity[j], radius: p.radius[j], temperature: p.temperature[j] };
+                let mj = p.material[j];
+                let pair = &self.pairs[mi * self.materials.len() + mj];
+                let m_star = effective_mass(p.mass[i], p.mass[j]);
+                if let Some(out) = self.contact(&me, &other, scale(1.0 / r, d), r, m_star, pair, (&self.materials[mi], &self.materials[mj]), &mut e.state) {
+                    *fi = axpy(1.0, out.force, *fi);
+                    *ti = axpy(1.0, out.torque, *ti);
+                    *qi += out.heat;
+                }
+            }
+            for (w, wall) in self.walls.iter().enumerate() {
+                let dist = dot([p.position[i][0] - wall.point[0], p.position[i][1] - wall.point[1], p.position[i][2] - wall.point[2]], wall.normal);
+                let other = Side { velocity: wall.velocity, angular_velocity: [0.0; 3], radius: f64::INFINITY, temperature: wall.temperature };
+                let pair = &self.pairs[mi * self.materials.len() + wall.material];
+                let state = &mut walls[k * nw + w];
+                if let Some(out) = self.wall_contact(&me, wall.normal, dist, p.mass[i], pair, (&self.materials[mi], &self.materials[wall.material]), &other, state) {
+                    *fi = axpy(1.0, out.force, *fi);
+                    *ti = axpy(1.0, out.torque, *ti);
+                    *qi += out.heat;
+                }
+            }
+            if let Some(ext) = self.external {
+                let view = ParticleView {
+                    position: p.position[i],
+                    velocity: p.velocity[i],
+                    angular_velocity: p.angular_velocity[i],
+                    radius: p.radius[i],
+                    mass: p.mass[i],
+                    temperature: p.temperature[i],
+                };
+                ext.add(i, view, fi, ti, qi);
+            }
+        }
+    }
+
+    /// Particle–particle contact seen from `me`; `n` points from the other particle to me.
+    #[allow(clippy::too_many_arguments)]
+    fn contact(&self, me: &Side, other: &Side, n: [f64; 3], r: f64, m_star: f64, pair: &PairMaterial, mats: (&Material, &Material), state: &mut ContactState) -> Option<ContactOutput> {
+        let overlap = me.radius + other.radius - r;
+        let r_star = effective_radius(me.radius, other.radius);
+        if overlap <= 0.0 {
+            *state = ContactState::default();
+            // Conduction through the gap only.
+            if let Some(ConductionModel::RongHorio { fluid_conductivity }) = self.params.conduction {
+                let h = heat::rong_horio(fluid_conductivity, me.radius, other.radius, r, 0.0);
+                return Some(ContactOutput { force: [0.0; 3], torque: [0.0; 3], heat: -h * (me.temperature - other.temperature) });
+            }
+            return None;
+        }
+        Some(self.resolve(me, other, n, overlap, r_star, m_star, pair, mats, Some(r), state))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn wall_contact(&self, me: &Side, n: [f64; 3], dist: f64, mass: f64, pair: &PairMaterial, mats: (&Material, &Material), wall: &Side, state: &mut ContactState) -> Option<ContactOutput> {
+        let overlap = me.radius - dist;
+        if overlap <= 0.0 {
+            *state = ContactState::default();
+            return None;
+        }
+        Some(self.resolve(me, wall, n, overlap, me.radius, mass, pair, mats, None, state))
+    }
+
+    /// Forces of a contact in touch. `n` points from the other body to me; `centre
+    /// distance` is None for a wall.
+    #[allow(clippy::too_many_arguments)]
+    fn resolve(&self, me: &Side, other: &Side, n: [f64; 3], overlap: f64, r_star: f64, m_star: f64, pair: &PairMaterial, mats: (&Material, &Material), centre_distance: Option<f64>, state: &mut ContactState) -> ContactOutput {
+        let law = self.params.contact.law();
+        // Contact-point velocities: mine at −R_i n, the other's at +R_j n (a wall: its own).
+        let vc_me = axpy(1.0, cross(me.angular_velocity, scale(-me.radius, n)), me.velocity);
+        let vc_other = if other.radius.is_finite() { axpy(1.0, cross(other.angular_velocity, scale(other.radius, n)), other.velocity) } else { other.velocity };
+        let vr = [vc_me[0] - vc_other[0], vc_me[1] - vc_other[1], vc_me[2] - vc_other[2]];
+        let vn = dot(vr, n);
+        let approach = -vn;
+        if !state.in_contact {
+            let v0 = approach.max(1e-12);
+            *state = ContactState {
+                shear: [0.0; 3],
+                in_contact: true,
+                age: 0.0,
+                impact_time: hertz::contact_time(pair.e_star, r_star, m_star, v0),
+                impact_radius: hertz::max_contact_radius(pair.e_star, r_star, m_star, v0),
+            };
+        }
+        let g = ContactGeometry { overlap, r_star, m_star };
+        let fn_ = law.normal_force(pair, &g, approach);
+        let mut force = scale(fn_, n);
+        // Tangential spring: rotate the history into the current tangent plane (keeping
+        // its length), add the tangential displacement, cap at Coulomb.
+        let vt = axpy(-vn, n, vr);
+        let mut shear = state.shear;
+        let old = norm(shear);
+        shear = axpy(-dot(shear, n), n, shear);
+        let now = norm(shear);
+        if now > 0.0 {
+            shear = scale(old / now, shear);
+        }
+        shear = axpy(self.dt, vt, shear);
+        let (kt, gt) = law.tangential(pair, &g);
+        let mut ft = [-kt * shear[0] - gt * vt[0], -kt * shear[1] - gt * vt[1], -kt * shear[2] - gt * vt[2]];
+        let limit = pair.friction * fn_.abs();
+        let ftn = norm(ft);
+        if ftn > limit {
+            ft = scale(limit / ftn, ft);
+            shear = [-(ft[0] + gt * vt[0]) / kt, -(ft[1] + gt * vt[1]) / kt, -(ft[2] + gt * vt[2]) / kt];
+        }
+        state.shear = shear;
+        force = axpy(1.0, ft, force);
+        let mut torque = cross(scale(-me.radius, n), ft);
+        if pair.rolling_friction > 0.0 {
+            let w_rel = [me.angular_velocity[0] - other.angular_velocity[0], me.angular_velocity[1] - other.angular_velocity[1], me.angular_velocity[2] - other.angular_velocity[2]];
+            let wn = norm(w_rel);
+            if wn > 1e-12 {
+                torque = axpy(-pair.rolling_friction * r_star * fn_.abs() / wn, w_rel, torque);
+            }
+        }
+        let heat = self.conduction(me, other, overlap, r_star, mats, centre_distance, state);
+        state.age += self.dt;
+        ContactOutput { force, torque, heat }
+    }
+
+    /// Heat rate (W) into me.
+    #[allow(clippy::too_many_arguments)]
+    fn conduction(&self, me: &Side, other: &Side, overlap: f64, r_star: f64, mats: (&Material, &Material), centre_distance: Option<f64>, state: &ContactState) -> f64 {
+        let Some(model) = self.params.conduction else { return 0.0 };
+        let dtemp = me.temperature - other.temperature;
+        let (k1, k2) = (mats.0.conductivity, mats.1.conductivity);
+        let a = (r_star * overlap).sqrt();
+        let static_h = || heat::batchelor_obrien(k1, k2, a);
+        let impact = |c_prime: f64| {
+            if state.age < state.impact_time {
+                heat::impact_heat_per_kelvin(c_prime, state.impact_radius, state.impact_time, mats.0, mats.1) / state.impact_time
+            } else {
+                static_h()
+            }
+        };
+        let h = match model {
+            ConductionModel::BatchelorOBrien => static_h(),
+            ConductionModel::SunChen => impact(heat::SUN_CHEN_C_PRIME),
+            ConductionModel::ZhouYuHorio => impact(heat::zhou_yu_horio_c_prime(mats.0, mats.1, state.impact_time, state.impact_radius)),
+            ConductionModel::Liggghts => {
+                let lens = match centre_distance {
+                    Some(l) => heat::lens_radius(me.radius, other.radius, l),
+                    // A plane cuts a sphere in a circle of radius √(δ(2R − δ)).
+                    None => (overlap * (2.0 * me.radius - overlap)).max(0.0).sqrt(),
+                };
+                heat::liggghts(k1, k2, lens)
+            }
+            ConductionModel::RongHorio { fluid_conductivity } => match centre_distance {
+                Some(l) => static_h() + heat::rong_horio(fluid_conductivity, me.radius, other.radius, l, a),
+                None => static_h(),
+            },
+        };
+        -h * dtemp
+    }
+}
