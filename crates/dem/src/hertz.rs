@@ -3,7 +3,8 @@
 
 /// Elastic normal force (N) at overlap δ: F = (4/3) E* √R* δ^{3/2}.
 pub fn force(e_star: f64, r_star: f64, overlap: f64) -> f64 {
-    4.0 / 3.0 * e_star * r_star.sqrt() * overlap.max(0.0).powf(1.5)
+    let d = overlap.max(0.0);
+    4.0 / 3.0 * e_star * r_star.sqrt() * d * d.sqrt()
 }
 
 /// Maximum overlap (m) of an elastic impact at normal speed v₀:

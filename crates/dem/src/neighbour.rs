@@ -13,13 +13,18 @@ pub struct Neighbour {
 /// Periodic box: `Some(length)` per periodic axis, domain [0, length).
 pub type Periodicity = [Option<f64>; 3];
 
-/// Minimum-image separation `a − b`.
+/// Minimum-image separation `a − b` of two positions wrapped into the periodic box
+/// (so that |a_k − b_k| < L and one shift suffices).
 #[inline(always)]
 pub fn separation(a: [f64; 3], b: [f64; 3], periodic: &Periodicity) -> [f64; 3] {
     let mut d = [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
     for k in 0..3 {
         if let Some(l) = periodic[k] {
-            d[k] -= l * (d[k] / l).round();
+            if d[k] > 0.5 * l {
+                d[k] -= l;
+            } else if d[k] < -0.5 * l {
+                d[k] += l;
+            }
         }
     }
     d

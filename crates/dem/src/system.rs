@@ -471,6 +471,11 @@ struct ForceContext<'a> {
 }
 
 impl ForceContext<'_> {
+    /// Whether separated neighbours still exchange heat (through the fluid gap).
+    fn gap_conduction(&self) -> bool {
+        matches!(self.params.conduction, Some(ConductionModel::RongHorio { .. }))
+    }
+
     #[allow(clippy::too_many_arguments)]
     fn chunk(&self, first: usize, f: &mut [[f64; 3]], t: &mut [[f64; 3]], q: &mut [f64], entries: &mut [Neighbour], walls: &mut [ContactState]) {
         let p = self.particles;
@@ -486,7 +491,12 @@ impl ForceContext<'_> {
             for e in &mut entries[self.offsets[i] - base..self.offsets[i + 1] - base] {
                 let j = e.j as usize;
                 let d = separation(p.position[i], p.position[j], &self.params.periodic);
-                let r = norm(d);
+                let r2 = dot(d, d);
+                let touch = p.radius[i] + p.radius[j];
+                if r2 >= touch * touch && !e.state.in_contact && !self.gap_conduction() {
+                    continue;
+                }
+                let r = r2.sqrt();
                 let other = Side { velocity: p.velocity[j], angular_velocity: p.angular_velocity[j], radius: p.radius[j], temperature: p.temperature[j] };
                 let mj = p.material[j];
                 let pair = &self.pairs[mi * self.materials.len() + mj];
