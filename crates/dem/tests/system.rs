@@ -1,0 +1,113 @@
+//! System-level DEM checks: thread-count independence, packings, rolling resistance and
+//! the external-force hook.
+
+use dem::contact::{ContactModel, HertzMindlin};
+use dem::packing;
+use dem::system::{DemParams, DemSystem, ExternalForces, ParticleView};
+use dem::{Material, Wall};
+
+fn settle_state(threads: usize) -> Vec<[f64; 3]> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| {
+        let mut sys = dem::settle::build(12, 6, 0.0021, 7).unwrap();
+        for _ in 0..1500 {
+            sys.step().unwrap();
+        }
+        assert!(sys.contact_count().0 > 0, "the test must exercise contacts");
+        let mut out = sys.particles.position.clone();
+        out.extend(sys.particles.angular_velocity.iter());
+        out
+    })
+}
+
+/// Full neighbour lists accumulate each particle's forces in a fixed order: the same
+/// final state, bit for bit, with 1 and 2 threads.
+#[test]
+fn results_do_not_depend_on_thread_count() {
+    let (a, b) = (settle_state(1), settle_state(2));
+    assert_eq!(a, b);
+}
+
+/// Settling: particles end up resting on the floor (no escapes, no NaN).
+#[test]
+fn settling_bed_comes_to_rest_on_the_floor() {
+    let mut sys = dem::settle::build(6, 4, 0.0021, 3).unwrap();
+    for _ in 0..20000 {
+        sys.step().unwrap();
+    }
+    sys.check_finite().unwrap();
+    let zmin = sys.particles.position.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
+    assert!(zmin > 0.9e-3 && zmin < 1.0e-3, "lowest centre {zmin} (radius 1 mm, slight overlap with the floor)");
+    let vmax = sys.particles.velocity.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).fold(0.0, f64::max);
+    assert!(vmax < 0.05, "still moving at {vmax} m/s after 0.2 s");
+}
+
+#[test]
+fn periodic_packing_honours_fraction_and_gap() {
+    for (phi, n) in [(0.2, 40), (0.45, 60)] {
+        let r = 1e-3;
+        let gap = 0.05 * r;
+        let p = packing::periodic(n, r, phi, gap, 11).unwrap();
+        assert!((p.solid_fraction() - phi).abs() < 1e-12);
+        assert!(p.min_gap() >= gap * (1.0 - 1e-6), "gap {} < {gap}", p.min_gap());
+        assert_eq!(p.centres.len(), n);
+        let path = std::env::temp_dir().join(format!("packing-{}-{phi}.csv", std::process::id()));
+        p.write_csv(&path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text.lines().count(), n + 1);
+        assert!(text.starts_with("x,y,z,radius"));
+    }
+    assert!(packing::periodic(10, 1e-3, 0.7, 0.0, 1).is_err());
+}
+
+/// A sphere spinning on a floor under gravity: constant-torque rolling resistance
+/// removes spin at the rate μ_r R F_n / I_eff; without it the spin is kept (no slip).
+#[test]
+fn rolling_resistance_decelerates_rolling() {
+    let run = |mu_r: f64| {
+        let mat = Material { rolling_friction: mu_r, friction: 0.5, ..dem::settle::material() };
+        let params = DemParams { contact: ContactModel::HertzMindlin(HertzMindlin::default()), gravity: [0.0, 0.0, -9.81], time_step: Some(1e-6), ..Default::default() };
+        let mut sys = DemSystem::new(vec![mat], params).unwrap();
+        let r = 1e-3;
+        sys.add_particle([0.0, 0.0, r * 0.999], [0.1, 0.0, 0.0], r, 0).unwrap();
+        sys.particles.angular_velocity[0] = [0.0, 0.1 / r, 0.0];
+        sys.add_wall(Wall::floor(0.0, 0)).unwrap();
+        sys.initialise().unwrap();
+        for _ in 0..20000 {
+            sys.step().unwrap();
+        }
+        sys.particles.velocity[0][0]
+    };
+    let (free, resisted) = (run(0.0), run(0.1));
+    assert!((free - 0.1).abs() < 2e-3, "free rolling {free}");
+    // Expected deceleration a = μ_r R F_n R / (I + m R²) = μ_r g R² m / (7/5 m R²) = 5 μ_r g / 7.
+    let expected = 0.1 - 5.0 * 0.1 * 9.81 / 7.0 * 0.02;
+    assert!((resisted - expected).abs() < 0.05 * (0.1 - expected), "rolling with resistance {resisted} vs {expected}");
+}
+
+struct Buoyancy(f64);
+
+impl ExternalForces for Buoyancy {
+    fn add(&self, _: usize, view: ParticleView, force: &mut [f64; 3], _: &mut [f64; 3], heat: &mut f64) {
+        force[2] += self.0 * view.mass;
+        *heat += 1e-3;
+    }
+}
+
+/// The hook adds per-particle force and heat: a buoyancy that cancels gravity leaves a
+/// particle at rest, and the heat input raises its temperature at Q/(m c).
+#[test]
+fn external_forces_hook() {
+    let mat = dem::settle::material();
+    let params = DemParams { gravity: [0.0, 0.0, -9.81], conduction: Some(dem::ConductionModel::BatchelorOBrien), ..Default::default() };
+    let mut sys = DemSystem::new(vec![mat], params).unwrap();
+    sys.add_particle([0.0, 0.0, 1.0], [0.0; 3], 1e-3, 0).unwrap();
+    sys.set_external_forces(Box::new(Buoyancy(9.81)));
+    sys.initialise().unwrap();
+    for _ in 0..1000 {
+        sys.step().unwrap();
+    }
+    assert!(sys.particles.velocity[0][2].abs() < 1e-12);
+    let expected = 300.0 + 1e-3 * sys.time() / (sys.particles.mass[0] * mat.heat_capacity);
+    assert!((sys.particles.temperature[0] - expected).abs() < 1e-9 * expected);
+}
