@@ -20,6 +20,8 @@ pub enum Kind {
     Lift,
     Torque,
     Nusselt,
+    /// Inter-particle conduction: implemented in `dem::heat` (the DEM needs it at run time).
+    Conduction,
 }
 
 impl Kind {
@@ -30,6 +32,7 @@ impl Kind {
             Kind::Lift => "lift",
             Kind::Torque => "torque",
             Kind::Nusselt => "nusselt",
+            Kind::Conduction => "conduction",
         }
     }
 }
@@ -200,7 +203,23 @@ pub fn catalogue() -> Vec<ModelInfo> {
     v.extend(lift::models().iter().map(|m| m.info));
     v.extend(torque::models().iter().map(|m| m.info));
     v.extend(nusselt_models().iter().map(|m| m.info));
+    v.extend(conduction_models());
     v
+}
+
+/// The inter-particle conduction models of `dem::heat`, listed here without a second
+/// implementation: evaluate them with the `dem::heat` functions.
+pub fn conduction_models() -> Vec<ModelInfo> {
+    dem::heat::MODELS
+        .iter()
+        .map(|&(name, citation)| ModelInfo {
+            name,
+            kind: Kind::Conduction,
+            citation,
+            range: Range::re(0.0, f64::INFINITY),
+            convention: "heat rate (W) from particle 1 to 2 for dT = T1 - T2; inputs are the contact geometry and materials (see dem::heat); re unused",
+        })
+        .collect()
 }
 
 /// All drag laws, single-particle first.
