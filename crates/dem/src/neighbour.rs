@@ -3,6 +3,8 @@
 //! lists), so that forces accumulate per particle in a fixed order: results do not
 //! depend on the number of threads.
 
+use rayon::prelude::*;
+
 /// One entry of particle i's list, with the contact history of the directed pair (i, j).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Neighbour {
@@ -67,42 +69,27 @@ impl NeighbourList {
             }
         }
         let brute = n < 64 || (0..3).any(|k| periodic[k].is_some() && dims[k] < 3);
-        let mut new_offsets = Vec::with_capacity(n + 1);
-        let mut new_entries = Vec::with_capacity(self.entries.len().max(8 * n));
-        new_offsets.push(0);
         let old = (std::mem::take(&mut self.offsets), std::mem::take(&mut self.entries));
-        let carry = |i: usize, j: usize| -> crate::system::ContactState {
+        let carry = |i: usize, j: u32| -> crate::system::ContactState {
             if old.0.len() == n + 1 {
                 let list = &old.1[old.0[i]..old.0[i + 1]];
-                if let Ok(k) = list.binary_search_by_key(&(j as u32), |e| e.j) {
+                if let Ok(k) = list.binary_search_by_key(&j, |e| e.j) {
                     return list[k].state;
                 }
             }
             Default::default()
         };
-        let push = |i: usize, js: &mut Vec<u32>, entries: &mut Vec<Neighbour>| {
-            js.sort_unstable();
-            for &j in js.iter() {
-                entries.push(Neighbour { j, state: carry(i, j as usize) });
-            }
-            js.clear();
-        };
-        let mut js = Vec::new();
         let within = |i: usize, j: usize| {
             let d = separation(pos[i], pos[j], periodic);
             let r = reach(i, j);
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < r * r
         };
-        if brute {
-            for i in 0..n {
-                for j in 0..n {
-                    if i != j && within(i, j) {
-                        js.push(j as u32);
-                    }
-                }
-                push(i, &mut js, &mut new_entries);
-                new_offsets.push(new_entries.len());
-            }
+        let finish = |i: usize, mut js: Vec<u32>| -> Vec<Neighbour> {
+            js.sort_unstable();
+            js.into_iter().map(|j| Neighbour { j, state: carry(i, j) }).collect()
+        };
+        let lists: Vec<Vec<Neighbour>> = if brute {
+            (0..n).into_par_iter().map(|i| finish(i, (0..n as u32).filter(|&j| j as usize != i && within(i, j as usize)).collect())).collect()
         } else {
             let cell_of = |p: [f64; 3]| -> [usize; 3] {
                 let mut c = [0usize; 3];
@@ -129,38 +116,44 @@ impl NeighbourList {
                 sorted[fill[c]] = i as u32;
                 fill[c] += 1;
             }
-            for i in 0..n {
-                let c = cell_of(pos[i]);
-                for dz in -1i64..=1 {
-                    for dy in -1i64..=1 {
-                        for dx in -1i64..=1 {
-                            let mut nc = [0usize; 3];
-                            let mut valid = true;
-                            for (k, d) in [dx, dy, dz].into_iter().enumerate() {
-                                let v = c[k] as i64 + d;
-                                if periodic[k].is_some() {
-                                    nc[k] = v.rem_euclid(dims[k] as i64) as usize;
-                                } else if v < 0 || v >= dims[k] as i64 {
-                                    valid = false;
-                                } else {
-                                    nc[k] = v as usize;
+            (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    let c = cell_of(pos[i]);
+                    let mut js = Vec::new();
+                    for dz in -1i64..=1 {
+                        for dy in -1i64..=1 {
+                            for dx in -1i64..=1 {
+                                let mut nc = [0usize; 3];
+                                let mut valid = true;
+                                for (k, d) in [dx, dy, dz].into_iter().enumerate() {
+                                    let v = c[k] as i64 + d;
+                                    if periodic[k].is_some() {
+                                        nc[k] = v.rem_euclid(dims[k] as i64) as usize;
+                                    } else if v < 0 || v >= dims[k] as i64 {
+                                        valid = false;
+                                    } else {
+                                        nc[k] = v as usize;
+                                    }
                                 }
-                            }
-                            if !valid {
-                                continue;
-                            }
-                            let f = flat(nc);
-                            for &j in &sorted[start[f]..start[f + 1]] {
-                                if j as usize != i && within(i, j as usize) {
-                                    js.push(j);
+                                if !valid {
+                                    continue;
                                 }
+                                let f = flat(nc);
+                                js.extend(sorted[start[f]..start[f + 1]].iter().filter(|&&j| j as usize != i && within(i, j as usize)));
                             }
                         }
                     }
-                }
-                push(i, &mut js, &mut new_entries);
-                new_offsets.push(new_entries.len());
-            }
+                    finish(i, js)
+                })
+                .collect()
+        };
+        let mut new_offsets = Vec::with_capacity(n + 1);
+        let mut new_entries = Vec::with_capacity(lists.iter().map(Vec::len).sum());
+        new_offsets.push(0);
+        for l in lists {
+            new_entries.extend(l);
+            new_offsets.push(new_entries.len());
         }
         self.offsets = new_offsets;
         self.entries = new_entries;
@@ -174,7 +167,7 @@ impl NeighbourList {
             return true;
         }
         let limit = 0.25 * skin * skin;
-        pos.iter().zip(&self.reference).any(|(a, b)| {
+        pos.par_iter().zip(&self.reference).any(|(a, b)| {
             let d = separation(*a, *b, periodic);
             d[0] * d[0] + d[1] * d[1] + d[2] * d[2] > limit
         })
