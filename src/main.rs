@@ -463,15 +463,42 @@ fn run_closure(command: ClosureCommand) -> Result<(), Box<dyn std::error::Error>
 fn run_dem(command: DemCommand) -> Result<(), Box<dyn std::error::Error>> {
     match command {
         DemCommand::Collide {
-            model, radius, density, young, poisson, restitution, friction, speed, angle, wall, wall_young, wall_poisson,
-            conductivity, heat_capacity, t1, t2, conduction, dt, json,
+            model,
+            radius,
+            density,
+            young,
+            poisson,
+            restitution,
+            friction,
+            speed,
+            angle,
+            wall,
+            wall_young,
+            wall_poisson,
+            conductivity,
+            heat_capacity,
+            t1,
+            t2,
+            conduction,
+            dt,
+            json,
         } => {
-            let material = dem::Material { density, young, poisson, restitution, friction, conductivity, heat_capacity, ..Default::default() };
-            let wall_material = (wall_young.is_some() || wall_poisson.is_some()).then(|| dem::Material {
-                young: wall_young.unwrap_or(young),
-                poisson: wall_poisson.unwrap_or(poisson),
-                ..material
-            });
+            let material = dem::Material {
+                density,
+                young,
+                poisson,
+                restitution,
+                friction,
+                conductivity,
+                heat_capacity,
+                ..Default::default()
+            };
+            let wall_material =
+                (wall_young.is_some() || wall_poisson.is_some()).then(|| dem::Material {
+                    young: wall_young.unwrap_or(young),
+                    poisson: wall_poisson.unwrap_or(poisson),
+                    ..material
+                });
             if !(speed.is_finite() && speed > 0.0) {
                 return Err(format!("--speed {speed}: must be > 0 m/s").into());
             }
@@ -480,7 +507,9 @@ fn run_dem(command: DemCommand) -> Result<(), Box<dyn std::error::Error>> {
             }
             let contact = match model {
                 ContactArg::Hertz => dem::ContactModel::HertzMindlin(dem::HertzMindlin::default()),
-                ContactArg::Hooke => dem::ContactModel::Hooke(dem::Hooke { stiffness: dem::HookeStiffness::CharacteristicVelocity(speed) }),
+                ContactArg::Hooke => dem::ContactModel::Hooke(dem::Hooke {
+                    stiffness: dem::HookeStiffness::CharacteristicVelocity(speed),
+                }),
             };
             let conduction = conduction.map(|c| match c {
                 ConductionArg::BatchelorObrien => dem::ConductionModel::BatchelorOBrien,
@@ -489,7 +518,16 @@ fn run_dem(command: DemCommand) -> Result<(), Box<dyn std::error::Error>> {
                 ConductionArg::Liggghts => dem::ConductionModel::Liggghts,
             });
             let r = dem::collide::run(&dem::collide::Impact {
-                radius, material, wall, wall_material, contact, speed, angle_deg: angle, conduction, temperatures: (t1, t2), time_step: dt,
+                radius,
+                material,
+                wall,
+                wall_material,
+                contact,
+                speed,
+                angle_deg: angle,
+                conduction,
+                temperatures: (t1, t2),
+                time_step: dt,
             })?;
             emit(json, &r, |r| {
                 format!(
@@ -498,7 +536,13 @@ fn run_dem(command: DemCommand) -> Result<(), Box<dyn std::error::Error>> {
                 )
             });
         }
-        DemCommand::Settle { nx, nz, spacing, steps, json } => {
+        DemCommand::Settle {
+            nx,
+            nz,
+            spacing,
+            steps,
+            json,
+        } => {
             let r = dem::settle::run(nx, nz, spacing, steps)?;
             emit(json, &r, |r| {
                 format!(

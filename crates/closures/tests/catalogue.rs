@@ -343,10 +343,28 @@ fn reports_are_written() {
 #[test]
 fn catalogue_lists_every_kind_including_dem_conduction() {
     let all = correlations::catalogue();
-    for kind in [Kind::SingleParticleDrag, Kind::DenseDrag, Kind::Lift, Kind::Torque, Kind::Nusselt, Kind::Conduction] {
+    for kind in [
+        Kind::SingleParticleDrag,
+        Kind::DenseDrag,
+        Kind::Lift,
+        Kind::Torque,
+        Kind::Nusselt,
+        Kind::Conduction,
+    ] {
         assert!(all.iter().any(|m| m.kind == kind), "{kind:?} missing");
     }
-    for name in ["sun-chen", "zhou-yu-horio", "batchelor-obrien", "rong-horio", "liggghts", "ranz-marshall", "whitaker", "gunn", "wakao-kaguei", "tavassoli"] {
+    for name in [
+        "sun-chen",
+        "zhou-yu-horio",
+        "batchelor-obrien",
+        "rong-horio",
+        "liggghts",
+        "ranz-marshall",
+        "whitaker",
+        "gunn",
+        "wakao-kaguei",
+        "tavassoli",
+    ] {
         assert!(all.iter().any(|m| m.name == name), "{name} missing");
     }
     let mut names: Vec<_> = all.iter().map(|m| m.name).collect();

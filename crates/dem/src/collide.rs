@@ -54,16 +54,26 @@ fn contact_velocity(sys: &DemSystem, wall: bool) -> (f64, [f64; 3]) {
         let w = p.angular_velocity[0];
         let r = p.radius[0];
         // contact point at −R n: v + ω × (−R n)
-        let vc = [p.velocity[0][0] - r * (w[1] * n[2] - w[2] * n[1]), p.velocity[0][1] - r * (w[2] * n[0] - w[0] * n[2]), p.velocity[0][2] - r * (w[0] * n[1] - w[1] * n[0])];
+        let vc = [
+            p.velocity[0][0] - r * (w[1] * n[2] - w[2] * n[1]),
+            p.velocity[0][1] - r * (w[2] * n[0] - w[0] * n[2]),
+            p.velocity[0][2] - r * (w[0] * n[1] - w[1] * n[0]),
+        ];
         (n, vc)
     } else {
-        let d: Vec<f64> = (0..3).map(|k| p.position[0][k] - p.position[1][k]).collect();
+        let d: Vec<f64> = (0..3)
+            .map(|k| p.position[0][k] - p.position[1][k])
+            .collect();
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
         let n = [d[0] / l, d[1] / l, d[2] / l];
         let c = |i: usize, s: f64| {
             let w = p.angular_velocity[i];
             let r = s * p.radius[i];
-            [p.velocity[i][0] + r * (w[1] * n[2] - w[2] * n[1]), p.velocity[i][1] + r * (w[2] * n[0] - w[0] * n[2]), p.velocity[i][2] + r * (w[0] * n[1] - w[1] * n[0])]
+            [
+                p.velocity[i][0] + r * (w[1] * n[2] - w[2] * n[1]),
+                p.velocity[i][1] + r * (w[2] * n[0] - w[0] * n[2]),
+                p.velocity[i][2] + r * (w[0] * n[1] - w[1] * n[0]),
+            ]
         };
         let (a, b) = (c(0, -1.0), c(1, 1.0));
         (n, [a[0] - b[0], a[1] - b[1], a[2] - b[2]])
@@ -78,7 +88,10 @@ fn overlap(sys: &DemSystem, wall: bool) -> f64 {
     if wall {
         p.radius[0] - p.position[0][2]
     } else {
-        let d: f64 = (0..3).map(|k| (p.position[0][k] - p.position[1][k]).powi(2)).sum::<f64>().sqrt();
+        let d: f64 = (0..3)
+            .map(|k| (p.position[0][k] - p.position[1][k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
         p.radius[0] + p.radius[1] - d
     }
 }
@@ -94,26 +107,55 @@ pub fn run(imp: &Impact) -> Result<ImpactResult> {
     // Δt: resolve the elastic Hertz contact time 2000-fold unless given.
     let pair = crate::material::PairMaterial::new(&materials[0], &materials[wall_material]);
     let mass = imp.material.density * 4.0 / 3.0 * std::f64::consts::PI * imp.radius.powi(3);
-    let (r_star, m_star) = if imp.wall { (imp.radius, mass) } else { (imp.radius / 2.0, mass / 2.0) };
+    let (r_star, m_star) = if imp.wall {
+        (imp.radius, mass)
+    } else {
+        (imp.radius / 2.0, mass / 2.0)
+    };
     let theta = imp.angle_deg.to_radians();
     let vn0 = imp.speed * theta.cos();
     let tc_guess = crate::hertz::contact_time(pair.e_star, r_star, m_star, vn0.max(1e-9));
     let dt = imp.time_step.unwrap_or(tc_guess / 2000.0);
-    let params = DemParams { contact: imp.contact, time_step: Some(dt), conduction: imp.conduction, ..Default::default() };
+    let params = DemParams {
+        contact: imp.contact,
+        time_step: Some(dt),
+        conduction: imp.conduction,
+        ..Default::default()
+    };
     let mut sys = DemSystem::new(materials, params)?;
     let r = imp.radius;
     if imp.wall {
-        sys.add_particle([0.0, 0.0, r], [imp.speed * theta.sin(), 0.0, -imp.speed * theta.cos()], r, 0)?;
-        sys.add_wall(Wall { temperature: imp.temperatures.1, ..Wall::floor(0.0, wall_material) })?;
+        sys.add_particle(
+            [0.0, 0.0, r],
+            [imp.speed * theta.sin(), 0.0, -imp.speed * theta.cos()],
+            r,
+            0,
+        )?;
+        sys.add_wall(Wall {
+            temperature: imp.temperatures.1,
+            ..Wall::floor(0.0, wall_material)
+        })?;
     } else {
         let v = 0.5 * imp.speed;
-        sys.add_particle([-r, 0.0, 0.0], [v * theta.cos(), v * theta.sin(), 0.0], r, 0)?;
-        sys.add_particle([r, 0.0, 0.0], [-v * theta.cos(), -v * theta.sin(), 0.0], r, 0)?;
+        sys.add_particle(
+            [-r, 0.0, 0.0],
+            [v * theta.cos(), v * theta.sin(), 0.0],
+            r,
+            0,
+        )?;
+        sys.add_particle(
+            [r, 0.0, 0.0],
+            [-v * theta.cos(), -v * theta.sin(), 0.0],
+            r,
+            0,
+        )?;
         sys.particles.temperature[1] = imp.temperatures.1;
     }
     sys.particles.temperature[0] = imp.temperatures.0;
     sys.initialise()?;
-    let heat_content = |s: &DemSystem| s.particles.mass[0] * imp.material.heat_capacity * s.particles.temperature[0];
+    let heat_content = |s: &DemSystem| {
+        s.particles.mass[0] * imp.material.heat_capacity * s.particles.temperature[0]
+    };
     let q0 = heat_content(&sys);
     let (vn_before, vt_before) = contact_velocity(&sys, imp.wall);
     let mut max_overlap: f64 = 0.0;
@@ -143,7 +185,16 @@ pub fn run(imp: &Impact) -> Result<ImpactResult> {
         restitution_normal: -vn_after / vn_before,
         tangential_ratio: {
             let b2 = vt_before.iter().map(|v| v * v).sum::<f64>();
-            if b2 > 0.0 { vt_after.iter().zip(&vt_before).map(|(a, b)| a * b).sum::<f64>() / b2 } else { 0.0 }
+            if b2 > 0.0 {
+                vt_after
+                    .iter()
+                    .zip(&vt_before)
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>()
+                    / b2
+            } else {
+                0.0
+            }
         },
         velocity_after: sys.particles.velocity[..n].to_vec(),
         spin_after: sys.particles.angular_velocity[..n].to_vec(),

@@ -23,7 +23,13 @@ pub trait ContactLaw: Sync + Send {
     /// Tangential spring stiffness (N/m) and dashpot (N s/m) at this overlap.
     fn tangential(&self, pair: &PairMaterial, g: &ContactGeometry) -> (f64, f64);
     /// The shortest contact time scale of a pair (s), for the time-step check.
-    fn time_scale(&self, pair: &PairMaterial, r_star: f64, m_star: f64, rayleigh: f64) -> (f64, &'static str);
+    fn time_scale(
+        &self,
+        pair: &PairMaterial,
+        r_star: f64,
+        m_star: f64,
+        rayleigh: f64,
+    ) -> (f64, &'static str);
     fn name(&self) -> &'static str;
 }
 
@@ -44,11 +50,18 @@ impl ContactLaw for HertzMindlin {
         let sn = 2.0 * pair.e_star * (g.r_star * g.overlap).sqrt();
         let gamma = -2.0 * (5.0f64 / 6.0).sqrt() * pair.damping_ratio * (sn * g.m_star).sqrt();
         let f = hertz::force(pair.e_star, g.r_star, g.overlap) + gamma * approach_rate;
-        if self.clip_attraction { f.max(0.0) } else { f }
+        if self.clip_attraction {
+            f.max(0.0)
+        } else {
+            f
+        }
     }
     fn tangential(&self, pair: &PairMaterial, g: &ContactGeometry) -> (f64, f64) {
         let st = 8.0 * pair.g_star * (g.r_star * g.overlap).sqrt();
-        (st, -2.0 * (5.0f64 / 6.0).sqrt() * pair.damping_ratio * (st * g.m_star).sqrt())
+        (
+            st,
+            -2.0 * (5.0f64 / 6.0).sqrt() * pair.damping_ratio * (st * g.m_star).sqrt(),
+        )
     }
     fn time_scale(&self, _: &PairMaterial, _: f64, _: f64, rayleigh: f64) -> (f64, &'static str) {
         (rayleigh, "Rayleigh time of the smallest particle")
@@ -83,7 +96,9 @@ impl Hooke {
     pub fn spring(&self, pair: &PairMaterial, r_star: f64, m_star: f64) -> (f64, f64) {
         let k = match self.stiffness {
             HookeStiffness::Fixed(k) => k,
-            HookeStiffness::ContactTime(tc) => m_star * (std::f64::consts::PI.powi(2) + pair.restitution.ln().powi(2)) / (tc * tc),
+            HookeStiffness::ContactTime(tc) => {
+                m_star * (std::f64::consts::PI.powi(2) + pair.restitution.ln().powi(2)) / (tc * tc)
+            }
             HookeStiffness::CharacteristicVelocity(v) => {
                 let d = hertz::max_overlap(pair.e_star, r_star, m_star, v);
                 m_star * v * v / (d * d)
@@ -102,9 +117,17 @@ impl ContactLaw for Hooke {
         let (k, eta) = self.spring(pair, g.r_star, g.m_star);
         (2.0 / 7.0 * k, 2.0 / 7.0 * eta)
     }
-    fn time_scale(&self, pair: &PairMaterial, r_star: f64, m_star: f64, _: f64) -> (f64, &'static str) {
+    fn time_scale(
+        &self,
+        pair: &PairMaterial,
+        r_star: f64,
+        m_star: f64,
+        _: f64,
+    ) -> (f64, &'static str) {
         let (k, eta) = self.spring(pair, r_star, m_star);
-        let omega = (k / m_star - (eta / (2.0 * m_star)).powi(2)).max(0.0).sqrt();
+        let omega = (k / m_star - (eta / (2.0 * m_star)).powi(2))
+            .max(0.0)
+            .sqrt();
         (std::f64::consts::PI / omega, "linear contact duration")
     }
     fn name(&self) -> &'static str {

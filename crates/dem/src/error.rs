@@ -3,7 +3,11 @@
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     #[error("invalid parameter `{name}` = {value}: allowed {allowed}")]
-    InvalidParameter { name: &'static str, value: f64, allowed: String },
+    InvalidParameter {
+        name: &'static str,
+        value: f64,
+        allowed: String,
+    },
     #[error(
         "time step dt = {dt:.3e} s cannot resolve the stiffest contact: limit {limit:.3e} s \
          ({basis}); use a smaller dt or let the solver choose it"
@@ -12,7 +16,11 @@ pub enum Error {
     #[error("particle {index} at ({:.4e}, {:.4e}, {:.4e}) m is outside the periodic box", position[0], position[1], position[2])]
     OutsideBox { index: usize, position: [f64; 3] },
     #[error("non-finite {field} of particle {index} at step {step}")]
-    NonFinite { field: &'static str, index: usize, step: u64 },
+    NonFinite {
+        field: &'static str,
+        index: usize,
+        step: u64,
+    },
     #[error(transparent)]
     Io(#[from] std::io::Error),
 }
@@ -23,7 +31,11 @@ pub(crate) fn positive(name: &'static str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { name, value: v, allowed: "a finite value > 0".into() })
+        Err(Error::InvalidParameter {
+            name,
+            value: v,
+            allowed: "a finite value > 0".into(),
+        })
     }
 }
 
@@ -31,6 +43,10 @@ pub(crate) fn in_range(name: &'static str, v: f64, lo: f64, hi: f64, text: &str)
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { name, value: v, allowed: text.into() })
+        Err(Error::InvalidParameter {
+            name,
+            value: v,
+            allowed: text.into(),
+        })
     }
 }

@@ -23,7 +23,9 @@ pub enum ConductionModel {
     SunChen,
     ZhouYuHorio,
     /// Particle–fluid–particle through the stagnant gap; k_f the fluid conductivity (W/(m K)).
-    RongHorio { fluid_conductivity: f64 },
+    RongHorio {
+        fluid_conductivity: f64,
+    },
     Liggghts,
 }
 
@@ -54,7 +56,13 @@ pub fn batchelor_obrien(k1: f64, k2: f64, contact_radius: f64) -> f64 {
 }
 
 /// Heat (J per kelvin of ΔT) passed in one impact, Sun & Chen with prefactor `c_prime`.
-pub fn impact_heat_per_kelvin(c_prime: f64, a_max: f64, t_c: f64, m1: &Material, m2: &Material) -> f64 {
+pub fn impact_heat_per_kelvin(
+    c_prime: f64,
+    a_max: f64,
+    t_c: f64,
+    m1: &Material,
+    m2: &Material,
+) -> f64 {
     let eff = |m: &Material| (m.density * m.heat_capacity * m.conductivity).powf(-0.5);
     c_prime * PI * a_max * a_max * t_c.sqrt() / (eff(m1) + eff(m2))
 }

@@ -50,7 +50,13 @@ impl Material {
         in_range("poisson", self.poisson, -1.0, 0.5, "-1 < nu <= 0.5")?;
         in_range("restitution", self.restitution, 1e-6, 1.0, "0 < e <= 1")?;
         in_range("friction", self.friction, 0.0, f64::INFINITY, "mu >= 0")?;
-        in_range("rolling_friction", self.rolling_friction, 0.0, f64::INFINITY, "mu_r >= 0")?;
+        in_range(
+            "rolling_friction",
+            self.rolling_friction,
+            0.0,
+            f64::INFINITY,
+            "mu_r >= 0",
+        )?;
         positive("conductivity", self.conductivity)?;
         positive("heat_capacity", self.heat_capacity)?;
         Ok(())
@@ -64,7 +70,8 @@ impl Material {
     /// Rayleigh-wave time of a sphere of radius r (s):
     /// t_R = π r √(ρ/G) / (0.1631 ν + 0.8766).
     pub fn rayleigh_time(&self, radius: f64) -> f64 {
-        std::f64::consts::PI * radius * (self.density / self.shear_modulus()).sqrt() / (0.1631 * self.poisson + 0.8766)
+        std::f64::consts::PI * radius * (self.density / self.shear_modulus()).sqrt()
+            / (0.1631 * self.poisson + 0.8766)
     }
 }
 
@@ -84,9 +91,11 @@ pub struct PairMaterial {
 
 impl PairMaterial {
     pub fn new(a: &Material, b: &Material) -> Self {
-        let e_star = 1.0 / ((1.0 - a.poisson * a.poisson) / a.young + (1.0 - b.poisson * b.poisson) / b.young);
+        let e_star = 1.0
+            / ((1.0 - a.poisson * a.poisson) / a.young + (1.0 - b.poisson * b.poisson) / b.young);
         let g_star = 1.0
-            / (2.0 * (2.0 - a.poisson) * (1.0 + a.poisson) / a.young + 2.0 * (2.0 - b.poisson) * (1.0 + b.poisson) / b.young);
+            / (2.0 * (2.0 - a.poisson) * (1.0 + a.poisson) / a.young
+                + 2.0 * (2.0 - b.poisson) * (1.0 + b.poisson) / b.young);
         let restitution = a.restitution.min(b.restitution);
         let ln_e = restitution.ln();
         PairMaterial {
@@ -102,10 +111,18 @@ impl PairMaterial {
 
 /// R* of two radii (a wall: pass `f64::INFINITY`).
 pub fn effective_radius(r1: f64, r2: f64) -> f64 {
-    if r2.is_infinite() { r1 } else { r1 * r2 / (r1 + r2) }
+    if r2.is_infinite() {
+        r1
+    } else {
+        r1 * r2 / (r1 + r2)
+    }
 }
 
 /// m* of two masses (a wall: pass `f64::INFINITY`).
 pub fn effective_mass(m1: f64, m2: f64) -> f64 {
-    if m2.is_infinite() { m1 } else { m1 * m2 / (m1 + m2) }
+    if m2.is_infinite() {
+        m1
+    } else {
+        m1 * m2 / (m1 + m2)
+    }
 }

@@ -44,10 +44,19 @@ pub struct NeighbourList {
 
 impl NeighbourList {
     /// Rebuild for cut-off `cutoff(i, j)` (m), keeping the history of pairs that stay.
-    pub fn build(&mut self, pos: &[[f64; 3]], radius: &[f64], skin: f64, periodic: &Periodicity, extra_range: f64) {
+    pub fn build(
+        &mut self,
+        pos: &[[f64; 3]],
+        radius: &[f64],
+        skin: f64,
+        periodic: &Periodicity,
+        extra_range: f64,
+    ) {
         let n = pos.len();
         let r_max = radius.iter().cloned().fold(0.0, f64::max);
-        let reach = |i: usize, j: usize| radius[i] + radius[j] + skin + extra_range * (radius[i] + radius[j]);
+        let reach = |i: usize, j: usize| {
+            radius[i] + radius[j] + skin + extra_range * (radius[i] + radius[j])
+        };
         let cell = 2.0 * r_max * (1.0 + extra_range) + skin;
         // Box of the cell grid.
         let mut lo = [f64::INFINITY; 3];
@@ -69,7 +78,10 @@ impl NeighbourList {
             }
         }
         let brute = n < 64 || (0..3).any(|k| periodic[k].is_some() && dims[k] < 3);
-        let old = (std::mem::take(&mut self.offsets), std::mem::take(&mut self.entries));
+        let old = (
+            std::mem::take(&mut self.offsets),
+            std::mem::take(&mut self.entries),
+        );
         let carry = |i: usize, j: u32| -> crate::system::ContactState {
             if old.0.len() == n + 1 {
                 let list = &old.1[old.0[i]..old.0[i + 1]];
@@ -86,10 +98,25 @@ impl NeighbourList {
         };
         let finish = |i: usize, mut js: Vec<u32>| -> Vec<Neighbour> {
             js.sort_unstable();
-            js.into_iter().map(|j| Neighbour { j, state: carry(i, j) }).collect()
+            js.into_iter()
+                .map(|j| Neighbour {
+                    j,
+                    state: carry(i, j),
+                })
+                .collect()
         };
         let lists: Vec<Vec<Neighbour>> = if brute {
-            (0..n).into_par_iter().map(|i| finish(i, (0..n as u32).filter(|&j| j as usize != i && within(i, j as usize)).collect())).collect()
+            (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    finish(
+                        i,
+                        (0..n as u32)
+                            .filter(|&j| j as usize != i && within(i, j as usize))
+                            .collect(),
+                    )
+                })
+                .collect()
         } else {
             let cell_of = |p: [f64; 3]| -> [usize; 3] {
                 let mut c = [0usize; 3];
@@ -140,7 +167,11 @@ impl NeighbourList {
                                     continue;
                                 }
                                 let f = flat(nc);
-                                js.extend(sorted[start[f]..start[f + 1]].iter().filter(|&&j| j as usize != i && within(i, j as usize)));
+                                js.extend(
+                                    sorted[start[f]..start[f + 1]]
+                                        .iter()
+                                        .filter(|&&j| j as usize != i && within(i, j as usize)),
+                                );
                             }
                         }
                     }

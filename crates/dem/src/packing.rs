@@ -36,7 +36,8 @@ impl Packing {
     }
 
     pub fn solid_fraction(&self) -> f64 {
-        self.centres.len() as f64 * 4.0 / 3.0 * std::f64::consts::PI * self.radius.powi(3) / self.box_length.powi(3)
+        self.centres.len() as f64 * 4.0 / 3.0 * std::f64::consts::PI * self.radius.powi(3)
+            / self.box_length.powi(3)
     }
 
     /// CSV `x,y,z,radius` with a header line (the format the IBM random arrays read).
@@ -54,17 +55,33 @@ impl Packing {
 /// surface gap at least `min_gap`.
 pub fn periodic(n: usize, radius: f64, phi: f64, min_gap: f64, seed: u64) -> Result<Packing> {
     positive("radius", radius)?;
-    in_range("phi", phi, 1e-6, 0.55, "0 < phi <= 0.55 (the growth method jams near random close packing)")?;
+    in_range(
+        "phi",
+        phi,
+        1e-6,
+        0.55,
+        "0 < phi <= 0.55 (the growth method jams near random close packing)",
+    )?;
     in_range("min_gap", min_gap, 0.0, radius, "0 <= gap <= R")?;
     if n < 2 {
-        return Err(Error::InvalidParameter { name: "n", value: n as f64, allowed: ">= 2".into() });
+        return Err(Error::InvalidParameter {
+            name: "n",
+            value: n as f64,
+            allowed: ">= 2".into(),
+        });
     }
     let box_length = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / phi).cbrt();
     let inflated = radius + 0.5 * min_gap;
     let mut rng = StdRng::seed_from_u64(seed);
-    let material = Material { restitution: 0.1, friction: 0.0, ..Material::default() };
+    let material = Material {
+        restitution: 0.1,
+        friction: 0.0,
+        ..Material::default()
+    };
     let params = DemParams {
-        contact: ContactModel::Hooke(Hooke { stiffness: HookeStiffness::ContactTime(1.0) }),
+        contact: ContactModel::Hooke(Hooke {
+            stiffness: HookeStiffness::ContactTime(1.0),
+        }),
         time_step: Some(0.05),
         periodic: [Some(box_length); 3],
         skin: 0.3 * inflated,
@@ -92,11 +109,25 @@ pub fn periodic(n: usize, radius: f64, phi: f64, min_gap: f64, seed: u64) -> Res
             *v = [0.0; 3];
         }
         if s >= stages {
-            let p = Packing { box_length, radius: inflated, centres: sys.particles.position.clone() };
+            let p = Packing {
+                box_length,
+                radius: inflated,
+                centres: sys.particles.position.clone(),
+            };
             if p.min_gap() >= -1e-9 * radius {
-                return Ok(Packing { box_length, radius, centres: p.centres });
+                return Ok(Packing {
+                    box_length,
+                    radius,
+                    centres: p.centres,
+                });
             }
         }
     }
-    Err(Error::InvalidParameter { name: "phi", value: phi, allowed: "a fraction the growth relaxation reaches with this gap (try a smaller gap or phi)".into() })
+    Err(Error::InvalidParameter {
+        name: "phi",
+        value: phi,
+        allowed:
+            "a fraction the growth relaxation reaches with this gap (try a smaller gap or phi)"
+                .into(),
+    })
 }

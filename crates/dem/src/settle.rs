@@ -17,13 +17,24 @@ pub const DIAMETER: f64 = 2e-3;
 pub const TIME_STEP: f64 = 1e-5;
 
 pub fn material() -> Material {
-    Material { density: 2500.0, young: 1e7, poisson: 0.3, restitution: 0.5, friction: 0.3, ..Material::default() }
+    Material {
+        density: 2500.0,
+        young: 1e7,
+        poisson: 0.3,
+        restitution: 0.5,
+        friction: 0.3,
+        ..Material::default()
+    }
 }
 
 pub fn build(nx: usize, nz: usize, spacing: f64, seed: u64) -> Result<DemSystem> {
     positive("spacing", spacing)?;
     if nx == 0 || nz == 0 {
-        return Err(crate::Error::InvalidParameter { name: "nx/nz", value: 0.0, allowed: ">= 1".into() });
+        return Err(crate::Error::InvalidParameter {
+            name: "nx/nz",
+            value: 0.0,
+            allowed: ">= 1".into(),
+        });
     }
     let side = nx as f64 * spacing;
     let params = DemParams {
@@ -38,7 +49,11 @@ pub fn build(nx: usize, nz: usize, spacing: f64, seed: u64) -> Result<DemSystem>
     for k in 1..=nz {
         for j in 0..nx {
             for i in 0..nx {
-                let x = [(i as f64 + 0.5) * spacing, (j as f64 + 0.5) * spacing, (k as f64 + 0.5) * spacing];
+                let x = [
+                    (i as f64 + 0.5) * spacing,
+                    (j as f64 + 0.5) * spacing,
+                    (k as f64 + 0.5) * spacing,
+                ];
                 let v = [0; 3].map(|_| rng.random_range(-0.05..=0.05));
                 sys.add_particle(x, v, DIAMETER / 2.0, 0)?;
             }

@@ -31,7 +31,14 @@ pub struct ContactState {
 /// A caller's per-particle forcing (gravity, buoyancy, fluid drag from `closures` …).
 pub trait ExternalForces: Sync + Send {
     /// Add force (N), torque (N m) and heat rate (W) on particle `index`.
-    fn add(&self, index: usize, view: ParticleView, force: &mut [f64; 3], torque: &mut [f64; 3], heat: &mut f64);
+    fn add(
+        &self,
+        index: usize,
+        view: ParticleView,
+        force: &mut [f64; 3],
+        torque: &mut [f64; 3],
+        heat: &mut f64,
+    );
 }
 
 /// Read-only state of one particle handed to [`ExternalForces`].
@@ -128,7 +135,11 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 #[inline(always)]
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }
 #[inline(always)]
 fn axpy(a: f64, x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
@@ -161,7 +172,11 @@ struct Side {
 impl DemSystem {
     pub fn new(materials: Vec<Material>, params: DemParams) -> Result<Self> {
         if materials.is_empty() {
-            return Err(Error::InvalidParameter { name: "materials", value: 0.0, allowed: "at least one material".into() });
+            return Err(Error::InvalidParameter {
+                name: "materials",
+                value: 0.0,
+                allowed: "at least one material".into(),
+            });
         }
         for m in &materials {
             m.validate()?;
@@ -175,11 +190,20 @@ impl DemSystem {
         }
         for (k, l) in params.periodic.iter().enumerate() {
             if let Some(l) = l {
-                positive(["periodic x length", "periodic y length", "periodic z length"][k], *l)?;
+                positive(
+                    [
+                        "periodic x length",
+                        "periodic y length",
+                        "periodic z length",
+                    ][k],
+                    *l,
+                )?;
             }
         }
         let nm = materials.len();
-        let pairs = (0..nm * nm).map(|k| PairMaterial::new(&materials[k / nm], &materials[k % nm])).collect();
+        let pairs = (0..nm * nm)
+            .map(|k| PairMaterial::new(&materials[k / nm], &materials[k % nm]))
+            .collect();
         Ok(DemSystem {
             particles: Particles::default(),
             materials,
@@ -200,10 +224,20 @@ impl DemSystem {
     }
 
     /// Add a sphere; returns its index.
-    pub fn add_particle(&mut self, position: [f64; 3], velocity: [f64; 3], radius: f64, material: usize) -> Result<usize> {
+    pub fn add_particle(
+        &mut self,
+        position: [f64; 3],
+        velocity: [f64; 3],
+        radius: f64,
+        material: usize,
+    ) -> Result<usize> {
         positive("radius", radius)?;
         if material >= self.materials.len() {
-            return Err(Error::InvalidParameter { name: "material", value: material as f64, allowed: format!("0..{}", self.materials.len()) });
+            return Err(Error::InvalidParameter {
+                name: "material",
+                value: material as f64,
+                allowed: format!("0..{}", self.materials.len()),
+            });
         }
         let index = self.particles.len();
         let mut p = position;
@@ -214,7 +248,11 @@ impl DemSystem {
                 }
             }
             if !position[k].is_finite() || !velocity[k].is_finite() {
-                return Err(Error::NonFinite { field: "position or velocity", index, step: self.steps });
+                return Err(Error::NonFinite {
+                    field: "position or velocity",
+                    index,
+                    step: self.steps,
+                });
             }
         }
         let m = &self.materials[material];
@@ -235,9 +273,16 @@ impl DemSystem {
     pub fn add_wall(&mut self, wall: Wall) -> Result<()> {
         let n = norm(wall.normal);
         if !(n > 0.0) || wall.material >= self.materials.len() {
-            return Err(Error::InvalidParameter { name: "wall", value: n, allowed: "a non-zero normal and a known material".into() });
+            return Err(Error::InvalidParameter {
+                name: "wall",
+                value: n,
+                allowed: "a non-zero normal and a known material".into(),
+            });
         }
-        self.walls.push(Wall { normal: scale(1.0 / n, wall.normal), ..wall });
+        self.walls.push(Wall {
+            normal: scale(1.0 / n, wall.normal),
+            ..wall
+        });
         self.initialised = false;
         Ok(())
     }
@@ -264,7 +309,15 @@ impl DemSystem {
 
     /// Particle–particle contacts in touch (each pair once) and particle–wall contacts.
     pub fn contact_count(&self) -> (usize, usize) {
-        (self.list.entries.iter().filter(|e| e.state.in_contact).count() / 2, self.wall_state.iter().filter(|s| s.in_contact).count())
+        (
+            self.list
+                .entries
+                .iter()
+                .filter(|e| e.state.in_contact)
+                .count()
+                / 2,
+            self.wall_state.iter().filter(|s| s.in_contact).count(),
+        )
     }
 
     /// Rebuild the neighbour lists now (needed after radii change, e.g. while growing a packing).
@@ -276,7 +329,10 @@ impl DemSystem {
     pub fn kinetic_energy(&self) -> f64 {
         let p = &self.particles;
         (0..p.len())
-            .map(|i| 0.5 * p.mass[i] * dot(p.velocity[i], p.velocity[i]) + 0.5 * p.inertia[i] * dot(p.angular_velocity[i], p.angular_velocity[i]))
+            .map(|i| {
+                0.5 * p.mass[i] * dot(p.velocity[i], p.velocity[i])
+                    + 0.5 * p.inertia[i] * dot(p.angular_velocity[i], p.angular_velocity[i])
+            })
             .sum()
     }
 
@@ -289,10 +345,19 @@ impl DemSystem {
             let rayleigh = self.materials[mi].rayleigh_time(p.radius[i]);
             // Pair with an identical particle, and with a wall of each wall material.
             let mut partners = vec![(mi, p.radius[i], p.mass[i])];
-            partners.extend(self.walls.iter().map(|w| (w.material, f64::INFINITY, f64::INFINITY)));
+            partners.extend(
+                self.walls
+                    .iter()
+                    .map(|w| (w.material, f64::INFINITY, f64::INFINITY)),
+            );
             for (mj, rj, mj_mass) in partners {
                 let pair = &self.pairs[mi * self.materials.len() + mj];
-                let (t, basis) = self.params.contact.law().time_scale(pair, effective_radius(p.radius[i], rj), effective_mass(p.mass[i], mj_mass), rayleigh);
+                let (t, basis) = self.params.contact.law().time_scale(
+                    pair,
+                    effective_radius(p.radius[i], rj),
+                    effective_mass(p.mass[i], mj_mass),
+                    rayleigh,
+                );
                 if t < best.0 {
                     best = (t, basis.to_string());
                 }
@@ -305,21 +370,38 @@ impl DemSystem {
     pub fn initialise(&mut self) -> Result<()> {
         let n = self.particles.len();
         if n == 0 {
-            return Err(Error::InvalidParameter { name: "particles", value: 0.0, allowed: "at least one particle".into() });
+            return Err(Error::InvalidParameter {
+                name: "particles",
+                value: 0.0,
+                allowed: "at least one particle".into(),
+            });
         }
         let (scale_t, basis) = self.time_scale();
         self.dt = match self.params.time_step {
             Some(dt) => {
                 let limit = MAX_TIME_STEP_FRACTION * scale_t;
                 if dt > limit {
-                    return Err(Error::TimeStepTooLarge { dt, limit, basis: format!("{:.0} % of the {basis}, {scale_t:.3e} s", 100.0 * MAX_TIME_STEP_FRACTION) });
+                    return Err(Error::TimeStepTooLarge {
+                        dt,
+                        limit,
+                        basis: format!(
+                            "{:.0} % of the {basis}, {scale_t:.3e} s",
+                            100.0 * MAX_TIME_STEP_FRACTION
+                        ),
+                    });
                 }
                 dt
             }
             None => self.params.time_step_fraction.min(MAX_TIME_STEP_FRACTION) * scale_t,
         };
         if self.params.skin == 0.0 {
-            self.params.skin = 0.2 * self.particles.radius.iter().cloned().fold(f64::INFINITY, f64::min);
+            self.params.skin = 0.2
+                * self
+                    .particles
+                    .radius
+                    .iter()
+                    .cloned()
+                    .fold(f64::INFINITY, f64::min);
         }
         self.wall_state = vec![ContactState::default(); n * self.walls.len()];
         self.force = vec![[0.0; 3]; n];
@@ -341,7 +423,13 @@ impl DemSystem {
 
     fn rebuild_list(&mut self) {
         let range = self.conduction_range();
-        self.list.build(&self.particles.position, &self.particles.radius, self.params.skin, &self.params.periodic, range);
+        self.list.build(
+            &self.particles.position,
+            &self.particles.radius,
+            self.params.skin,
+            &self.params.periodic,
+            range,
+        );
     }
 
     /// Advance one velocity-Verlet step.
@@ -352,7 +440,11 @@ impl DemSystem {
         let dt = self.dt;
         self.kick(0.5 * dt);
         self.drift(dt);
-        if self.list.needs_rebuild(&self.particles.position, self.params.skin, &self.params.periodic) {
+        if self.list.needs_rebuild(
+            &self.particles.position,
+            self.params.skin,
+            &self.params.periodic,
+        ) {
             self.rebuild_list();
         }
         self.compute_forces(dt);
@@ -367,9 +459,17 @@ impl DemSystem {
     pub fn check_finite(&self) -> Result<()> {
         let p = &self.particles;
         for i in 0..p.len() {
-            for (field, v) in [("position", p.position[i]), ("velocity", p.velocity[i]), ("angular velocity", p.angular_velocity[i])] {
+            for (field, v) in [
+                ("position", p.position[i]),
+                ("velocity", p.velocity[i]),
+                ("angular velocity", p.angular_velocity[i]),
+            ] {
                 if v.iter().any(|x| !x.is_finite()) {
-                    return Err(Error::NonFinite { field, index: i, step: self.steps });
+                    return Err(Error::NonFinite {
+                        field,
+                        index: i,
+                        step: self.steps,
+                    });
                 }
             }
         }
@@ -393,16 +493,19 @@ impl DemSystem {
     fn drift(&mut self, dt: f64) {
         let periodic = self.params.periodic;
         let p = &mut self.particles;
-        p.position.par_iter_mut().zip(p.velocity.par_iter()).for_each(|(x, v)| {
-            *x = axpy(dt, *v, *x);
-            for k in 0..3 {
-                if let Some(l) = periodic[k] {
-                    if x[k] < 0.0 || x[k] >= l {
-                        x[k] = x[k].rem_euclid(l);
+        p.position
+            .par_iter_mut()
+            .zip(p.velocity.par_iter())
+            .for_each(|(x, v)| {
+                *x = axpy(dt, *v, *x);
+                for k in 0..3 {
+                    if let Some(l) = periodic[k] {
+                        if x[k] < 0.0 || x[k] >= l {
+                            x[k] = x[k].rem_euclid(l);
+                        }
                     }
                 }
-            }
-        });
+            });
     }
 
     fn exchange_heat(&mut self, dt: f64) {
@@ -455,7 +558,9 @@ impl DemSystem {
             .zip(entry_chunks.into_par_iter())
             .zip(wall_states.into_par_iter())
             .enumerate()
-            .for_each(|(c, ((((f, t), q), entries), walls))| ctx.chunk(c * CHUNK, f, t, q, entries, walls));
+            .for_each(|(c, ((((f, t), q), entries), walls))| {
+                ctx.chunk(c * CHUNK, f, t, q, entries, walls)
+            });
     }
 }
 
@@ -473,11 +578,22 @@ struct ForceContext<'a> {
 impl ForceContext<'_> {
     /// Whether separated neighbours still exchange heat (through the fluid gap).
     fn gap_conduction(&self) -> bool {
-        matches!(self.params.conduction, Some(ConductionModel::RongHorio { .. }))
+        matches!(
+            self.params.conduction,
+            Some(ConductionModel::RongHorio { .. })
+        )
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn chunk(&self, first: usize, f: &mut [[f64; 3]], t: &mut [[f64; 3]], q: &mut [f64], entries: &mut [Neighbour], walls: &mut [ContactState]) {
+    fn chunk(
+        &self,
+        first: usize,
+        f: &mut [[f64; 3]],
+        t: &mut [[f64; 3]],
+        q: &mut [f64],
+        entries: &mut [Neighbour],
+        walls: &mut [ContactState],
+    ) {
         let p = self.particles;
         let nw = self.walls.len();
         let base = self.offsets[first];
@@ -487,7 +603,12 @@ impl ForceContext<'_> {
             *fi = scale(p.mass[i], self.params.gravity);
             *ti = [0.0; 3];
             *qi = 0.0;
-            let me = Side { velocity: p.velocity[i], angular_velocity: p.angular_velocity[i], radius: p.radius[i], temperature: p.temperature[i] };
+            let me = Side {
+                velocity: p.velocity[i],
+                angular_velocity: p.angular_velocity[i],
+                radius: p.radius[i],
+                temperature: p.temperature[i],
+            };
             for e in &mut entries[self.offsets[i] - base..self.offsets[i + 1] - base] {
                 let j = e.j as usize;
                 let d = separation(p.position[i], p.position[j], &self.params.periodic);
@@ -497,22 +618,57 @@ impl ForceContext<'_> {
                     continue;
                 }
                 let r = r2.sqrt();
-                let other = Side { velocity: p.velocity[j], angular_velocity: p.angular_velocity[j], radius: p.radius[j], temperature: p.temperature[j] };
+                let other = Side {
+                    velocity: p.velocity[j],
+                    angular_velocity: p.angular_velocity[j],
+                    radius: p.radius[j],
+                    temperature: p.temperature[j],
+                };
                 let mj = p.material[j];
                 let pair = &self.pairs[mi * self.materials.len() + mj];
                 let m_star = effective_mass(p.mass[i], p.mass[j]);
-                if let Some(out) = self.contact(&me, &other, scale(1.0 / r, d), r, m_star, pair, (&self.materials[mi], &self.materials[mj]), &mut e.state) {
+                if let Some(out) = self.contact(
+                    &me,
+                    &other,
+                    scale(1.0 / r, d),
+                    r,
+                    m_star,
+                    pair,
+                    (&self.materials[mi], &self.materials[mj]),
+                    &mut e.state,
+                ) {
                     *fi = axpy(1.0, out.force, *fi);
                     *ti = axpy(1.0, out.torque, *ti);
                     *qi += out.heat;
                 }
             }
             for (w, wall) in self.walls.iter().enumerate() {
-                let dist = dot([p.position[i][0] - wall.point[0], p.position[i][1] - wall.point[1], p.position[i][2] - wall.point[2]], wall.normal);
-                let other = Side { velocity: wall.velocity, angular_velocity: [0.0; 3], radius: f64::INFINITY, temperature: wall.temperature };
+                let dist = dot(
+                    [
+                        p.position[i][0] - wall.point[0],
+                        p.position[i][1] - wall.point[1],
+                        p.position[i][2] - wall.point[2],
+                    ],
+                    wall.normal,
+                );
+                let other = Side {
+                    velocity: wall.velocity,
+                    angular_velocity: [0.0; 3],
+                    radius: f64::INFINITY,
+                    temperature: wall.temperature,
+                };
                 let pair = &self.pairs[mi * self.materials.len() + wall.material];
                 let state = &mut walls[k * nw + w];
-                if let Some(out) = self.wall_contact(&me, wall.normal, dist, p.mass[i], pair, (&self.materials[mi], &self.materials[wall.material]), &other, state) {
+                if let Some(out) = self.wall_contact(
+                    &me,
+                    wall.normal,
+                    dist,
+                    p.mass[i],
+                    pair,
+                    (&self.materials[mi], &self.materials[wall.material]),
+                    &other,
+                    state,
+                ) {
                     *fi = axpy(1.0, out.force, *fi);
                     *ti = axpy(1.0, out.torque, *ti);
                     *qi += out.heat;
@@ -534,40 +690,106 @@ impl ForceContext<'_> {
 
     /// Particle–particle contact seen from `me`; `n` points from the other particle to me.
     #[allow(clippy::too_many_arguments)]
-    fn contact(&self, me: &Side, other: &Side, n: [f64; 3], r: f64, m_star: f64, pair: &PairMaterial, mats: (&Material, &Material), state: &mut ContactState) -> Option<ContactOutput> {
+    fn contact(
+        &self,
+        me: &Side,
+        other: &Side,
+        n: [f64; 3],
+        r: f64,
+        m_star: f64,
+        pair: &PairMaterial,
+        mats: (&Material, &Material),
+        state: &mut ContactState,
+    ) -> Option<ContactOutput> {
         let overlap = me.radius + other.radius - r;
         let r_star = effective_radius(me.radius, other.radius);
         if overlap <= 0.0 {
             *state = ContactState::default();
             // Conduction through the gap only.
-            if let Some(ConductionModel::RongHorio { fluid_conductivity }) = self.params.conduction {
+            if let Some(ConductionModel::RongHorio { fluid_conductivity }) = self.params.conduction
+            {
                 let h = heat::rong_horio(fluid_conductivity, me.radius, other.radius, r, 0.0);
-                return Some(ContactOutput { force: [0.0; 3], torque: [0.0; 3], heat: -h * (me.temperature - other.temperature) });
+                return Some(ContactOutput {
+                    force: [0.0; 3],
+                    torque: [0.0; 3],
+                    heat: -h * (me.temperature - other.temperature),
+                });
             }
             return None;
         }
-        Some(self.resolve(me, other, n, overlap, r_star, m_star, pair, mats, Some(r), state))
+        Some(self.resolve(
+            me,
+            other,
+            n,
+            overlap,
+            r_star,
+            m_star,
+            pair,
+            mats,
+            Some(r),
+            state,
+        ))
     }
 
     #[allow(clippy::too_many_arguments)]
-    fn wall_contact(&self, me: &Side, n: [f64; 3], dist: f64, mass: f64, pair: &PairMaterial, mats: (&Material, &Material), wall: &Side, state: &mut ContactState) -> Option<ContactOutput> {
+    fn wall_contact(
+        &self,
+        me: &Side,
+        n: [f64; 3],
+        dist: f64,
+        mass: f64,
+        pair: &PairMaterial,
+        mats: (&Material, &Material),
+        wall: &Side,
+        state: &mut ContactState,
+    ) -> Option<ContactOutput> {
         let overlap = me.radius - dist;
         if overlap <= 0.0 {
             *state = ContactState::default();
             return None;
         }
-        Some(self.resolve(me, wall, n, overlap, me.radius, mass, pair, mats, None, state))
+        Some(self.resolve(
+            me, wall, n, overlap, me.radius, mass, pair, mats, None, state,
+        ))
     }
 
     /// Forces of a contact in touch. `n` points from the other body to me; `centre
     /// distance` is None for a wall.
     #[allow(clippy::too_many_arguments)]
-    fn resolve(&self, me: &Side, other: &Side, n: [f64; 3], overlap: f64, r_star: f64, m_star: f64, pair: &PairMaterial, mats: (&Material, &Material), centre_distance: Option<f64>, state: &mut ContactState) -> ContactOutput {
+    fn resolve(
+        &self,
+        me: &Side,
+        other: &Side,
+        n: [f64; 3],
+        overlap: f64,
+        r_star: f64,
+        m_star: f64,
+        pair: &PairMaterial,
+        mats: (&Material, &Material),
+        centre_distance: Option<f64>,
+        state: &mut ContactState,
+    ) -> ContactOutput {
         let law = self.params.contact.law();
         // Contact-point velocities: mine at −R_i n, the other's at +R_j n (a wall: its own).
-        let vc_me = axpy(1.0, cross(me.angular_velocity, scale(-me.radius, n)), me.velocity);
-        let vc_other = if other.radius.is_finite() { axpy(1.0, cross(other.angular_velocity, scale(other.radius, n)), other.velocity) } else { other.velocity };
-        let vr = [vc_me[0] - vc_other[0], vc_me[1] - vc_other[1], vc_me[2] - vc_other[2]];
+        let vc_me = axpy(
+            1.0,
+            cross(me.angular_velocity, scale(-me.radius, n)),
+            me.velocity,
+        );
+        let vc_other = if other.radius.is_finite() {
+            axpy(
+                1.0,
+                cross(other.angular_velocity, scale(other.radius, n)),
+                other.velocity,
+            )
+        } else {
+            other.velocity
+        };
+        let vr = [
+            vc_me[0] - vc_other[0],
+            vc_me[1] - vc_other[1],
+            vc_me[2] - vc_other[2],
+        ];
         let vn = dot(vr, n);
         let approach = -vn;
         if !state.in_contact {
@@ -580,7 +802,11 @@ impl ForceContext<'_> {
                 impact_radius: hertz::max_contact_radius(pair.e_star, r_star, m_star, v0),
             };
         }
-        let g = ContactGeometry { overlap, r_star, m_star };
+        let g = ContactGeometry {
+            overlap,
+            r_star,
+            m_star,
+        };
         let fn_ = law.normal_force(pair, &g, approach);
         let mut force = scale(fn_, n);
         // Tangential spring: rotate the history into the current tangent plane (keeping
@@ -595,39 +821,76 @@ impl ForceContext<'_> {
         }
         shear = axpy(self.dt, vt, shear);
         let (kt, gt) = law.tangential(pair, &g);
-        let mut ft = [-kt * shear[0] - gt * vt[0], -kt * shear[1] - gt * vt[1], -kt * shear[2] - gt * vt[2]];
+        let mut ft = [
+            -kt * shear[0] - gt * vt[0],
+            -kt * shear[1] - gt * vt[1],
+            -kt * shear[2] - gt * vt[2],
+        ];
         let limit = pair.friction * fn_.abs();
         let ftn = norm(ft);
         if ftn > limit {
             ft = scale(limit / ftn, ft);
-            shear = [-(ft[0] + gt * vt[0]) / kt, -(ft[1] + gt * vt[1]) / kt, -(ft[2] + gt * vt[2]) / kt];
+            shear = [
+                -(ft[0] + gt * vt[0]) / kt,
+                -(ft[1] + gt * vt[1]) / kt,
+                -(ft[2] + gt * vt[2]) / kt,
+            ];
         }
         state.shear = shear;
         force = axpy(1.0, ft, force);
         let mut torque = cross(scale(-me.radius, n), ft);
         if pair.rolling_friction > 0.0 {
-            let w_rel = [me.angular_velocity[0] - other.angular_velocity[0], me.angular_velocity[1] - other.angular_velocity[1], me.angular_velocity[2] - other.angular_velocity[2]];
+            let w_rel = [
+                me.angular_velocity[0] - other.angular_velocity[0],
+                me.angular_velocity[1] - other.angular_velocity[1],
+                me.angular_velocity[2] - other.angular_velocity[2],
+            ];
             let wn = norm(w_rel);
             if wn > 1e-12 {
-                torque = axpy(-pair.rolling_friction * r_star * fn_.abs() / wn, w_rel, torque);
+                torque = axpy(
+                    -pair.rolling_friction * r_star * fn_.abs() / wn,
+                    w_rel,
+                    torque,
+                );
             }
         }
         let heat = self.conduction(me, other, overlap, r_star, mats, centre_distance, state);
         state.age += self.dt;
-        ContactOutput { force, torque, heat }
+        ContactOutput {
+            force,
+            torque,
+            heat,
+        }
     }
 
     /// Heat rate (W) into me.
     #[allow(clippy::too_many_arguments)]
-    fn conduction(&self, me: &Side, other: &Side, overlap: f64, r_star: f64, mats: (&Material, &Material), centre_distance: Option<f64>, state: &ContactState) -> f64 {
-        let Some(model) = self.params.conduction else { return 0.0 };
+    fn conduction(
+        &self,
+        me: &Side,
+        other: &Side,
+        overlap: f64,
+        r_star: f64,
+        mats: (&Material, &Material),
+        centre_distance: Option<f64>,
+        state: &ContactState,
+    ) -> f64 {
+        let Some(model) = self.params.conduction else {
+            return 0.0;
+        };
         let dtemp = me.temperature - other.temperature;
         let (k1, k2) = (mats.0.conductivity, mats.1.conductivity);
         let a = (r_star * overlap).sqrt();
         let static_h = || heat::batchelor_obrien(k1, k2, a);
         let impact = |c_prime: f64| {
             if state.age < state.impact_time {
-                heat::impact_heat_per_kelvin(c_prime, state.impact_radius, state.impact_time, mats.0, mats.1) / state.impact_time
+                heat::impact_heat_per_kelvin(
+                    c_prime,
+                    state.impact_radius,
+                    state.impact_time,
+                    mats.0,
+                    mats.1,
+                ) / state.impact_time
             } else {
                 static_h()
             }
@@ -635,7 +898,12 @@ impl ForceContext<'_> {
         let h = match model {
             ConductionModel::BatchelorOBrien => static_h(),
             ConductionModel::SunChen => impact(heat::SUN_CHEN_C_PRIME),
-            ConductionModel::ZhouYuHorio => impact(heat::zhou_yu_horio_c_prime(mats.0, mats.1, state.impact_time, state.impact_radius)),
+            ConductionModel::ZhouYuHorio => impact(heat::zhou_yu_horio_c_prime(
+                mats.0,
+                mats.1,
+                state.impact_time,
+                state.impact_radius,
+            )),
             ConductionModel::Liggghts => {
                 let lens = match centre_distance {
                     Some(l) => heat::lens_radius(me.radius, other.radius, l),
@@ -645,7 +913,9 @@ impl ForceContext<'_> {
                 heat::liggghts(k1, k2, lens)
             }
             ConductionModel::RongHorio { fluid_conductivity } => match centre_distance {
-                Some(l) => static_h() + heat::rong_horio(fluid_conductivity, me.radius, other.radius, l, a),
+                Some(l) => {
+                    static_h() + heat::rong_horio(fluid_conductivity, me.radius, other.radius, l, a)
+                }
                 None => static_h(),
             },
         };

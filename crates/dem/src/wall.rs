@@ -17,6 +17,12 @@ pub struct Wall {
 impl Wall {
     /// A stationary floor z = `height` with material `material`.
     pub fn floor(height: f64, material: usize) -> Self {
-        Wall { point: [0.0, 0.0, height], normal: [0.0, 0.0, 1.0], velocity: [0.0; 3], material, temperature: 300.0 }
+        Wall {
+            point: [0.0, 0.0, height],
+            normal: [0.0, 0.0, 1.0],
+            velocity: [0.0; 3],
+            material,
+            temperature: 300.0,
+        }
     }
 }

@@ -7,7 +7,10 @@ use dem::system::{DemParams, DemSystem, ExternalForces, ParticleView};
 use dem::{Material, Wall};
 
 fn settle_state(threads: usize) -> Vec<[f64; 3]> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
         let mut sys = dem::settle::build(12, 6, 0.0021, 7).unwrap();
         for _ in 0..1500 {
@@ -36,9 +39,22 @@ fn settling_bed_comes_to_rest_on_the_floor() {
         sys.step().unwrap();
     }
     sys.check_finite().unwrap();
-    let zmin = sys.particles.position.iter().map(|p| p[2]).fold(f64::INFINITY, f64::min);
-    assert!(zmin > 0.9e-3 && zmin < 1.0e-3, "lowest centre {zmin} (radius 1 mm, slight overlap with the floor)");
-    let vmax = sys.particles.velocity.iter().map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()).fold(0.0, f64::max);
+    let zmin = sys
+        .particles
+        .position
+        .iter()
+        .map(|p| p[2])
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        zmin > 0.9e-3 && zmin < 1.0e-3,
+        "lowest centre {zmin} (radius 1 mm, slight overlap with the floor)"
+    );
+    let vmax = sys
+        .particles
+        .velocity
+        .iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        .fold(0.0, f64::max);
     assert!(vmax < 0.05, "still moving at {vmax} m/s after 0.2 s");
 }
 
@@ -49,7 +65,11 @@ fn periodic_packing_honours_fraction_and_gap() {
         let gap = 0.05 * r;
         let p = packing::periodic(n, r, phi, gap, 11).unwrap();
         assert!((p.solid_fraction() - phi).abs() < 1e-12);
-        assert!(p.min_gap() >= gap * (1.0 - 1e-6), "gap {} < {gap}", p.min_gap());
+        assert!(
+            p.min_gap() >= gap * (1.0 - 1e-6),
+            "gap {} < {gap}",
+            p.min_gap()
+        );
         assert_eq!(p.centres.len(), n);
         let path = std::env::temp_dir().join(format!("packing-{}-{phi}.csv", std::process::id()));
         p.write_csv(&path).unwrap();
@@ -65,11 +85,21 @@ fn periodic_packing_honours_fraction_and_gap() {
 #[test]
 fn rolling_resistance_decelerates_rolling() {
     let run = |mu_r: f64| {
-        let mat = Material { rolling_friction: mu_r, friction: 0.5, ..dem::settle::material() };
-        let params = DemParams { contact: ContactModel::HertzMindlin(HertzMindlin::default()), gravity: [0.0, 0.0, -9.81], time_step: Some(1e-6), ..Default::default() };
+        let mat = Material {
+            rolling_friction: mu_r,
+            friction: 0.5,
+            ..dem::settle::material()
+        };
+        let params = DemParams {
+            contact: ContactModel::HertzMindlin(HertzMindlin::default()),
+            gravity: [0.0, 0.0, -9.81],
+            time_step: Some(1e-6),
+            ..Default::default()
+        };
         let mut sys = DemSystem::new(vec![mat], params).unwrap();
         let r = 1e-3;
-        sys.add_particle([0.0, 0.0, r * 0.999], [0.1, 0.0, 0.0], r, 0).unwrap();
+        sys.add_particle([0.0, 0.0, r * 0.999], [0.1, 0.0, 0.0], r, 0)
+            .unwrap();
         sys.particles.angular_velocity[0] = [0.0, 0.1 / r, 0.0];
         sys.add_wall(Wall::floor(0.0, 0)).unwrap();
         sys.initialise().unwrap();
@@ -82,13 +112,23 @@ fn rolling_resistance_decelerates_rolling() {
     assert!((free - 0.1).abs() < 2e-3, "free rolling {free}");
     // Expected deceleration a = μ_r R F_n R / (I + m R²) = μ_r g R² m / (7/5 m R²) = 5 μ_r g / 7.
     let expected = 0.1 - 5.0 * 0.1 * 9.81 / 7.0 * 0.02;
-    assert!((resisted - expected).abs() < 0.05 * (0.1 - expected), "rolling with resistance {resisted} vs {expected}");
+    assert!(
+        (resisted - expected).abs() < 0.05 * (0.1 - expected),
+        "rolling with resistance {resisted} vs {expected}"
+    );
 }
 
 struct Buoyancy(f64);
 
 impl ExternalForces for Buoyancy {
-    fn add(&self, _: usize, view: ParticleView, force: &mut [f64; 3], _: &mut [f64; 3], heat: &mut f64) {
+    fn add(
+        &self,
+        _: usize,
+        view: ParticleView,
+        force: &mut [f64; 3],
+        _: &mut [f64; 3],
+        heat: &mut f64,
+    ) {
         force[2] += self.0 * view.mass;
         *heat += 1e-3;
     }
@@ -99,9 +139,14 @@ impl ExternalForces for Buoyancy {
 #[test]
 fn external_forces_hook() {
     let mat = dem::settle::material();
-    let params = DemParams { gravity: [0.0, 0.0, -9.81], conduction: Some(dem::ConductionModel::BatchelorOBrien), ..Default::default() };
+    let params = DemParams {
+        gravity: [0.0, 0.0, -9.81],
+        conduction: Some(dem::ConductionModel::BatchelorOBrien),
+        ..Default::default()
+    };
     let mut sys = DemSystem::new(vec![mat], params).unwrap();
-    sys.add_particle([0.0, 0.0, 1.0], [0.0; 3], 1e-3, 0).unwrap();
+    sys.add_particle([0.0, 0.0, 1.0], [0.0; 3], 1e-3, 0)
+        .unwrap();
     sys.set_external_forces(Box::new(Buoyancy(9.81)));
     sys.initialise().unwrap();
     for _ in 0..1000 {
