@@ -13,6 +13,7 @@ pub mod field;
 pub mod fluid;
 pub mod forcing;
 pub mod grid;
+pub mod immersed;
 pub mod ops;
 pub mod poisson;
 
