@@ -7,6 +7,7 @@
 //!    H = −∇·(uu) (+ ν∇²u with explicit diffusion);
 //! 2. boundary values: convective outflow advanced and flux-corrected, ghosts filled;
 //! 3. Crank–Nicolson only: `(1 − αΔtν∇²) δu = u* − uⁿ`, `u* = uⁿ + δu`;
+//! 3b. immersed bodies: multi-direct forcing of u* at the markers;
 //! 4. pressure correction: `∇²φ = ρ ∇·u* / (2αΔt)`;
 //! 5. projection: `u = u* − (2αΔt/ρ) ∇φ`;
 //! 6. pressure: `p += φ` (`− αΔtν∇²φ` with Crank–Nicolson, Brown, Cortez & Minion 2001);
@@ -18,6 +19,7 @@ use crate::error::{invalid, Error, Result};
 use crate::field::Field;
 use crate::forcing::{MeanFlowControl, MeanFlowState};
 use crate::grid::{Axis, Grid, Location, Side};
+use crate::immersed::ImmersedBoundaries;
 use crate::ops::{self, ExplicitTerms, PredictorConstants, PredictorWeights};
 use crate::poisson::{self, Operator, PoissonBackend, PoissonSolver, Problem, SpectralSolver};
 use rayon::prelude::*;
@@ -204,6 +206,7 @@ pub struct Timings {
     pub predictor: std::time::Duration,
     pub boundaries: std::time::Duration,
     pub helmholtz: std::time::Duration,
+    pub immersed: std::time::Duration,
     pub poisson: std::time::Duration,
     pub projection: std::time::Duration,
     pub steps: u64,
@@ -211,7 +214,12 @@ pub struct Timings {
 
 impl Timings {
     pub fn total(&self) -> std::time::Duration {
-        self.predictor + self.boundaries + self.helmholtz + self.poisson + self.projection
+        self.predictor
+            + self.boundaries
+            + self.helmholtz
+            + self.immersed
+            + self.poisson
+            + self.projection
     }
 }
 
@@ -241,6 +249,7 @@ pub struct Fluid {
     time: f64,
     steps: u64,
     timings: Timings,
+    immersed: Option<ImmersedBoundaries>,
 }
 
 impl Fluid {
@@ -301,6 +310,7 @@ impl Fluid {
             time: 0.0,
             steps: 0,
             timings: Timings::default(),
+            immersed: None,
         };
         fluid.fill_ghosts();
         Ok(fluid)
@@ -329,6 +339,14 @@ impl Fluid {
     pub fn steps(&self) -> u64 {
         self.steps
     }
+    /// Add immersed bodies (direct forcing inside every stage, before the projection).
+    pub fn set_immersed(&mut self, immersed: ImmersedBoundaries) {
+        self.immersed = Some(immersed);
+    }
+    pub fn immersed(&self) -> Option<&ImmersedBoundaries> {
+        self.immersed.as_ref()
+    }
+
     /// Where the wall time went.
     pub fn timings(&self) -> Timings {
         self.timings
@@ -374,6 +392,9 @@ impl Fluid {
         self.time += dt;
         self.steps += 1;
         self.timings.steps += 1;
+        if let Some(ib) = &mut self.immersed {
+            ib.finish_step();
+        }
         Ok(StepInfo {
             step: self.steps,
             time: self.time,
@@ -414,6 +435,11 @@ impl Fluid {
             self.solve_viscous_implicitly(rk.alpha * dt)?;
             self.fill_star_ghosts();
             clock.lap(&mut self.timings.helmholtz);
+        }
+        if self.immersed.is_some() {
+            self.force_immersed_bodies(stage_dt, 2.0 * rk.alpha)?;
+            self.fill_star_ghosts();
+            clock.lap(&mut self.timings.immersed);
         }
         let rhs_mean = self.solve_pressure_correction(stage_dt)?;
         clock.lap(&mut self.timings.poisson);
@@ -532,6 +558,20 @@ impl Fluid {
             scatter_sum(now, rhs, shape, star);
         }
         Ok(())
+    }
+
+    fn force_immersed_bodies(&mut self, stage_dt: f64, weight: f64) -> Result<()> {
+        let periodic = Axis::ALL.map(|a| self.bcs.is_periodic(a));
+        let ib = self.immersed.as_mut().expect("checked by the caller");
+        ib.force_stage(
+            &self.grid,
+            &mut self.work.velocity_star,
+            self.components,
+            periodic,
+            stage_dt,
+            weight,
+            self.params.density,
+        )
     }
 
     fn solve_pressure_correction(&mut self, stage_dt: f64) -> Result<f64> {

@@ -7,6 +7,7 @@
 //! Cholesky reference. SI units throughout.
 
 pub mod bc;
+pub mod body;
 pub mod diagnostics;
 pub mod error;
 pub mod field;

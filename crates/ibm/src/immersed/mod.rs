@@ -2,15 +2,242 @@
 //! kernels, Lagrangian markers, and the interpolation and spreading operators between the
 //! staggered grid and the markers.
 //!
-//! This module provides the building blocks; the forcing loop inside the RK3 stage, the
-//! bodies' kinematics and the force decomposition are the next step (issue 3).
+//! [`ImmersedBoundaries`] applies multi-direct forcing to the predicted velocity inside
+//! each RK3 stage (before the projection): one forcing pass plus `corrections` passes,
+//! each interpolating the current u*, setting F_l = (U_body − U_l)/(2αΔt) at every
+//! marker, spreading it and adding it to u*. The force the fluid exerts on a body is the
+//! reaction −ρ Σ_l F_l ΔV_l (summed over the passes), averaged over the step with the
+//! stage weights 2α_k; for the prescribed constant kinematics supported here the
+//! momentum of the fluid inside the body is constant, so that term vanishes.
 
 pub mod kernel;
 pub mod markers;
 
+use crate::body::{Body, Shape};
+use crate::error::{invalid, Result};
 use crate::field::Field;
-use crate::grid::{Grid, Location};
+use crate::grid::{Axis, Grid, Location};
 use kernel::Kernel;
+use markers::MarkerSet;
+
+/// Forcing parameters.
+#[derive(Clone, Copy, Debug)]
+pub struct ForcingParams {
+    pub kernel: Kernel,
+    /// Correction passes after the first forcing pass (Breugem 2012: 2).
+    pub corrections: usize,
+    /// Marker retraction r_d / h (default 0.3).
+    pub retraction: f64,
+}
+
+impl Default for ForcingParams {
+    fn default() -> Self {
+        ForcingParams {
+            kernel: Kernel::Roma3,
+            corrections: 2,
+            retraction: markers::DEFAULT_RETRACTION,
+        }
+    }
+}
+
+/// Hydrodynamic loads on a body (fluid on body), averaged over the last step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyLoads {
+    /// Force (N).
+    pub force: [f64; 3],
+    /// Torque about the centre (N m).
+    pub torque: [f64; 3],
+}
+
+/// Bodies, their markers and the forcing state.
+pub struct ImmersedBoundaries {
+    pub params: ForcingParams,
+    bodies: Vec<Body>,
+    markers: Vec<MarkerSet>,
+    /// Loads accumulated over the current step (weighted by 2α_k).
+    accumulating: Vec<BodyLoads>,
+    loads: Vec<BodyLoads>,
+    /// Marker forces of the current pass, per body (allocated once).
+    scratch: Vec<Vec<[f64; 3]>>,
+    /// Largest |U_body − U| at the markers before the last forcing pass (m/s).
+    pub max_slip: f64,
+}
+
+impl ImmersedBoundaries {
+    pub fn new(grid: &Grid, bodies: Vec<Body>, params: ForcingParams) -> Result<Self> {
+        if grid.ghost < params.kernel.ghost_layers() {
+            return Err(invalid(
+                "ghost_layers",
+                grid.ghost,
+                format!(
+                    ">= {} for {:?}",
+                    params.kernel.ghost_layers(),
+                    params.kernel
+                ),
+            ));
+        }
+        if !(0.0..1.0).contains(&params.retraction) {
+            return Err(invalid("retraction", params.retraction, "0 <= r_d/h < 1"));
+        }
+        let lengths = grid.lengths();
+        let mut markers = Vec::new();
+        for (b, body) in bodies.iter().enumerate() {
+            let r = body.shape.radius();
+            if !(r > grid.h) {
+                return Err(invalid(
+                    "body radius",
+                    r,
+                    format!("> one cell (h = {} m); body {b}", grid.h),
+                ));
+            }
+            for a in 0..3 {
+                let x = body.centre[a] - grid.origin[a];
+                if !(0.0..lengths[a]).contains(&x) {
+                    return Err(invalid(
+                        "body centre",
+                        format!("{:?} (body {b})", body.centre),
+                        "inside the domain",
+                    ));
+                }
+            }
+            markers.push(match body.shape {
+                Shape::Sphere { radius } => markers::sphere(radius, grid.h, params.retraction),
+                Shape::Cylinder { radius } => {
+                    if !grid.is_two_dimensional() {
+                        return Err(invalid("body shape", "cylinder", "a 2-D grid (nz = 1)"));
+                    }
+                    markers::circle(radius, grid.h, params.retraction)
+                }
+            });
+        }
+        let n = bodies.len();
+        let scratch = markers
+            .iter()
+            .map(|m| vec![[0.0; 3]; m.offsets.len()])
+            .collect();
+        Ok(ImmersedBoundaries {
+            params,
+            bodies,
+            markers,
+            accumulating: vec![BodyLoads::default(); n],
+            loads: vec![BodyLoads::default(); n],
+            scratch,
+            max_slip: 0.0,
+        })
+    }
+
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+    pub fn markers(&self) -> &[MarkerSet] {
+        &self.markers
+    }
+    /// Loads on each body, averaged over the last completed step.
+    pub fn loads(&self) -> &[BodyLoads] {
+        &self.loads
+    }
+
+    /// Multi-direct forcing of the predicted velocity `star` over one stage of length
+    /// `stage_dt`; `weight` = 2α_k for the step average; `density` ρ (kg/m³). Each pass
+    /// interpolates every marker from the same field, then spreads all the forces.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn force_stage(
+        &mut self,
+        grid: &Grid,
+        star: &mut [Field; 3],
+        components: usize,
+        periodic: [bool; 3],
+        stage_dt: f64,
+        weight: f64,
+        density: f64,
+    ) -> Result<()> {
+        let kernel = self.params.kernel;
+        let mut slip: f64 = 0.0;
+        for pass in 0..=self.params.corrections {
+            for (b, body) in self.bodies.iter().enumerate() {
+                let set = &self.markers[b];
+                let forces = &mut self.scratch[b];
+                for (o, f) in set.offsets.iter().zip(forces.iter_mut()) {
+                    let x = [
+                        body.centre[0] + o[0],
+                        body.centre[1] + o[1],
+                        body.centre[2] + o[2],
+                    ];
+                    let target = body.velocity_at(x);
+                    for c in 0..components {
+                        let u = interpolate(
+                            grid,
+                            kernel,
+                            &star[c],
+                            Location::Face(Axis::ALL[c]),
+                            x,
+                            periodic,
+                        )
+                        .ok_or_else(|| {
+                            invalid(
+                                "body position",
+                                format!("{:?}", body.centre),
+                                "kernel support inside the domain or its ghost layers",
+                            )
+                        })?;
+                        f[c] = (target[c] - u) / stage_dt;
+                        if pass == self.params.corrections {
+                            slip = slip.max((target[c] - u).abs());
+                        }
+                    }
+                }
+            }
+            for (b, body) in self.bodies.iter().enumerate() {
+                let set = &self.markers[b];
+                for (o, f) in set.offsets.iter().zip(&self.scratch[b]) {
+                    let x = [
+                        body.centre[0] + o[0],
+                        body.centre[1] + o[1],
+                        body.centre[2] + o[2],
+                    ];
+                    for c in 0..components {
+                        spread(
+                            grid,
+                            kernel,
+                            &mut star[c],
+                            Location::Face(Axis::ALL[c]),
+                            x,
+                            f[c] * stage_dt,
+                            set.volume,
+                            periodic,
+                        );
+                    }
+                    // Reaction on the body: −ρ F ΔV, and its moment about the centre.
+                    let fb = [
+                        -density * f[0] * set.volume,
+                        -density * f[1] * set.volume,
+                        -density * f[2] * set.volume,
+                    ];
+                    let t = [
+                        o[1] * fb[2] - o[2] * fb[1],
+                        o[2] * fb[0] - o[0] * fb[2],
+                        o[0] * fb[1] - o[1] * fb[0],
+                    ];
+                    let acc = &mut self.accumulating[b];
+                    for a in 0..3 {
+                        acc.force[a] += weight * fb[a];
+                        acc.torque[a] += weight * t[a];
+                    }
+                }
+            }
+        }
+        self.max_slip = slip;
+        Ok(())
+    }
+
+    /// Close the step: publish the step-averaged loads.
+    pub(crate) fn finish_step(&mut self) {
+        self.loads = std::mem::replace(
+            &mut self.accumulating,
+            vec![BodyLoads::default(); self.bodies.len()],
+        );
+    }
+}
 
 /// The stencil of a point for a field at `location`: first node index and weights per
 /// axis. On a periodic axis indices wrap; elsewhere the stencil must stay within the

@@ -1,0 +1,48 @@
+//! Stokes flow through a simple-cubic array vs Zick & Homsy (1982), coarse CI version:
+//! c = 0.064 at D/h ≈ 8 within the documented band, and the error falls at D/h ≈ 12.
+//! The D/h = 16 acceptance run is `cargo run --release --example validate_sc_array`.
+
+use ibmdem::cases::arrays::simple_cubic_stokes;
+
+fn reference() -> toml::Table {
+    include_str!("../validation/zick_homsy_1982.toml")
+        .parse()
+        .unwrap()
+}
+
+fn zick_homsy(c: f64) -> f64 {
+    let t = reference();
+    let cs = t["c"].as_array().unwrap();
+    let ks = t["k"].as_array().unwrap();
+    let i = cs
+        .iter()
+        .position(|v| (v.as_float().unwrap() - c).abs() < 1e-12)
+        .expect("tabulated c");
+    ks[i].as_float().unwrap()
+}
+
+#[test]
+fn simple_cubic_stokes_array_converges_to_zick_homsy() {
+    let band = reference()["tolerance_d8"].as_float().unwrap();
+    let k_ref = zick_homsy(0.064);
+    let coarse = simple_cubic_stokes(0.064, 8.0).unwrap();
+    let fine = simple_cubic_stokes(0.064, 12.0).unwrap();
+    let (e8, e12) = (
+        (coarse.k_total / k_ref - 1.0).abs(),
+        (fine.k_total / k_ref - 1.0).abs(),
+    );
+    assert!(
+        (coarse.phi - 0.064).abs() < 1e-15,
+        "the solid fraction is honoured exactly"
+    );
+    assert!(
+        e8 < band,
+        "D/h = {:.2}: K = {:.4} vs {k_ref} ({:.2} %)",
+        coarse.d_over_dx,
+        coarse.k_total,
+        100.0 * e8
+    );
+    assert!(e12 < e8, "error must fall with resolution: {e8} -> {e12}");
+    // The two measures of the total force agree to within the direct-forcing slip effect.
+    assert!((coarse.k_pressure_gradient / coarse.k_total - 1.0).abs() < 0.05);
+}
