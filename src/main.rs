@@ -52,6 +52,37 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Fixed periodic array driven at the superficial velocity U_s (Re = ρ d U_s/μ; 0 = Stokes).
+    Array {
+        #[arg(long, value_enum)]
+        lattice: LatticeArg,
+        /// Solid fraction (honoured exactly; the diameter is adjusted to whole cells).
+        #[arg(long)]
+        phi: f64,
+        #[arg(long, default_value_t = 0.0)]
+        re: f64,
+        /// Cells per diameter (target).
+        #[arg(long, default_value_t = 16.0)]
+        d_over_dx: f64,
+        /// Random arrays: packing seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Random arrays: number of particles.
+        #[arg(long, default_value_t = 30)]
+        particles: usize,
+        #[arg(long)]
+        json: bool,
+    },
+    /// A sphere rotating in a periodic box (6 diameters): torque vs 8πμa³Ω.
+    Rotate {
+        /// Re_ω = |Ω| d²/ν.
+        #[arg(long)]
+        re_omega: f64,
+        #[arg(long, default_value_t = 16.0)]
+        d_over_dx: f64,
+        #[arg(long)]
+        json: bool,
+    },
     /// Literature closure laws: list, evaluate drag, Nusselt, lift and torque.
     Closure {
         #[command(subcommand)]
@@ -219,6 +250,17 @@ enum DemCommand {
 }
 
 #[derive(Clone, Copy, ValueEnum)]
+enum LatticeArg {
+    Sc,
+    Bcc,
+    Fcc,
+    /// 2-D square array of cylinders.
+    Square,
+    /// Random periodic packing (dem).
+    Random,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
 enum ContactArg {
     /// Hertz–Mindlin with restitution-exact damping.
     Hertz,
@@ -329,6 +371,41 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         }
         Command::Closure { command } => run_closure(command)?,
         Command::Dem { command } => run_dem(command)?,
+        Command::Array {
+            lattice,
+            phi,
+            re,
+            d_over_dx,
+            seed,
+            particles,
+            json,
+        } => {
+            use cases::arrays::Lattice;
+            let lattice = match lattice {
+                LatticeArg::Sc => Lattice::SimpleCubic,
+                LatticeArg::Bcc => Lattice::BodyCentredCubic,
+                LatticeArg::Fcc => Lattice::FaceCentredCubic,
+                LatticeArg::Square => Lattice::Square,
+                LatticeArg::Random => Lattice::Random { particles, seed },
+            };
+            let r = cases::arrays::periodic_array(lattice, phi, re, d_over_dx)?;
+            emit(json, &r, |r| {
+                format!(
+                    "{} array, phi = {:.4}, Re = {}, D/h = {:.2}, {} particles: K = {:.4}, F_drag = {:.4}, dp/dx = {:.4e}, slip {:.2e}, {} steps, {:.1} s",
+                    r.lattice, r.phi, r.re, r.d_over_dx, r.n_particles, r.k_total, r.f_drag, r.mean_pressure_gradient, r.marker_slip_max, r.steps, r.wall_s
+                )
+            });
+        }
+        Command::Rotate {
+            re_omega,
+            d_over_dx,
+            json,
+        } => {
+            let r = cases::arrays::rotating_sphere(re_omega, d_over_dx)?;
+            emit(json, &r, |r| {
+                format!("rotating sphere Re_omega = {}, D/h = {}: T/T_Stokes = {:.4} ({} steps, {:.1} s)", r.re_omega, r.d_over_dx, r.ratio, r.steps, r.wall_s)
+            });
+        }
         Command::BenchPoisson {
             n,
             bc,

@@ -116,3 +116,374 @@ pub fn simple_cubic_stokes(phi: f64, d_over_dx: f64) -> ibm::Result<ArrayReport>
         wall_s: start.elapsed().as_secs_f64(),
     })
 }
+
+/// Lattices of a periodic array.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lattice {
+    SimpleCubic,
+    BodyCentredCubic,
+    FaceCentredCubic,
+    /// 2-D square array of cylinders (nz = 1).
+    Square,
+    /// Random periodic packing from `dem::packing` (minimum gap 0.1 d).
+    Random {
+        particles: usize,
+        seed: u64,
+    },
+}
+
+impl Lattice {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Lattice::SimpleCubic => "sc",
+            Lattice::BodyCentredCubic => "bcc",
+            Lattice::FaceCentredCubic => "fcc",
+            Lattice::Square => "square",
+            Lattice::Random { .. } => "random",
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct PeriodicArrayReport {
+    pub lattice: String,
+    /// Actual solid fraction and D/h.
+    pub phi: f64,
+    pub re: f64,
+    pub d_over_dx: f64,
+    pub n_particles: usize,
+    pub cells: [usize; 3],
+    /// 3-D: total force / (6πμ a U_s) (Zick & Homsy's K); 2-D: total force per unit
+    /// length / (μ U_s) (Sangani & Acrivos).
+    pub k_total: f64,
+    /// 3-D: drag-only force / (3πμ d U_s) = (1 − φ) K; 2-D: drag-only force per length / (μ U_s).
+    pub f_drag: f64,
+    /// Mean of u over all cells (the controlled superficial velocity) (m/s).
+    pub u_superficial: f64,
+    /// Mean of u over the faces outside every body (m/s).
+    pub u_fluid_mean: f64,
+    /// dp/dx (Pa/m).
+    pub mean_pressure_gradient: f64,
+    /// Means over the particles (N, N m; per unit length in 2-D).
+    pub force_per_particle: [f64; 3],
+    pub torque_per_particle: [f64; 3],
+    /// Component of the mean force normal to the mean slip (x).
+    pub lift_per_particle: [f64; 3],
+    /// Largest marker slip before the last forcing pass, relative to U_s.
+    pub marker_slip_max: f64,
+    pub steps: u64,
+    pub wall_s: f64,
+}
+
+/// Unit-cell sites (fractions of the cell) of the cubic lattices.
+fn cubic_sites(lattice: Lattice) -> Vec<[f64; 3]> {
+    match lattice {
+        Lattice::SimpleCubic | Lattice::Square => vec![[0.0; 3]],
+        Lattice::BodyCentredCubic => vec![[0.0; 3], [0.5; 3]],
+        Lattice::FaceCentredCubic => {
+            vec![[0.0; 3], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]]
+        }
+        Lattice::Random { .. } => unreachable!("random arrays come from a packing"),
+    }
+}
+
+/// A periodic fixed array at solid fraction `phi` and Re = ρ d U_s/μ (0: Stokes flow,
+/// advection off), about `d_over_dx` cells per diameter.
+pub fn periodic_array(
+    lattice: Lattice,
+    phi: f64,
+    re: f64,
+    d_over_dx: f64,
+) -> Result<PeriodicArrayReport, Box<dyn std::error::Error>> {
+    let start = Instant::now();
+    if !(phi > 0.0 && phi < 0.6) {
+        return Err(format!("--phi {phi}: allowed 0 < phi < 0.6").into());
+    }
+    if !(re >= 0.0 && re.is_finite()) {
+        return Err(format!("--re {re}: allowed Re >= 0").into());
+    }
+    if !(d_over_dx >= 4.0) {
+        return Err(format!("--d-over-dx {d_over_dx}: allowed >= 4").into());
+    }
+    let two_d = lattice == Lattice::Square;
+    // Unit positions in a box of side 1 (fractions) and the diameter in box units.
+    let (sites, d_box): (Vec<[f64; 3]>, f64) = match lattice {
+        Lattice::Random { particles, seed } => {
+            let p = dem::packing::periodic(particles, 0.5, phi, 0.1, seed)?;
+            (
+                p.centres
+                    .iter()
+                    .map(|c| c.map(|v| v / p.box_length))
+                    .collect(),
+                1.0 / p.box_length,
+            )
+        }
+        Lattice::Square => (cubic_sites(lattice), (4.0 * phi / PI).sqrt()),
+        _ => {
+            let sites = cubic_sites(lattice);
+            (
+                sites.clone(),
+                (6.0 * phi / (PI * sites.len() as f64)).cbrt(),
+            )
+        }
+    };
+    let n_side = (d_over_dx / d_box).round() as usize;
+    let h = 1.0;
+    let length = n_side as f64 * h;
+    let diameter = d_box * length;
+    let cells = if two_d {
+        [n_side, n_side, 1]
+    } else {
+        [n_side; 3]
+    };
+    let (rho, u_s) = (1.0, 1.0);
+    let mu = if re > 0.0 {
+        rho * u_s * diameter / re
+    } else {
+        1.0
+    };
+    let grid = Grid::new(cells, h)?;
+    let params = FluidParams {
+        density: rho,
+        viscosity: mu,
+        advection: re > 0.0,
+        diffusion: Diffusion::Explicit,
+        time_step: TimeStepControl::Adaptive {
+            cfl: 0.5,
+            fourier: 0.15,
+            max_dt: f64::INFINITY,
+        },
+        mean_flow: Some(MeanFlowControl {
+            axis: Axis::X,
+            bulk_velocity: u_s,
+        }),
+        ..Default::default()
+    };
+    let mut fluid = Fluid::new(grid.clone(), BoundaryConditions::periodic(), params)?;
+    // A sub-cell offset keeps the bodies off the grid's symmetry planes.
+    let shift = [0.137 * h, -0.071 * h, if two_d { 0.0 } else { 0.053 * h }];
+    // Lattice sites start at the cell centre (a packing's positions are used as they are).
+    let origin = if matches!(lattice, Lattice::Random { .. }) {
+        0.0
+    } else {
+        0.5 * length
+    };
+    let bodies: Vec<Body> = sites
+        .iter()
+        .map(|s| {
+            let mut c = [0.0; 3];
+            for a in 0..3 {
+                c[a] = (s[a] * length + origin + shift[a]).rem_euclid(length);
+            }
+            if two_d {
+                c[2] = 0.5 * h;
+            }
+            let shape = if two_d {
+                Shape::Cylinder {
+                    radius: 0.5 * diameter,
+                }
+            } else {
+                Shape::Sphere {
+                    radius: 0.5 * diameter,
+                }
+            };
+            Body {
+                shape,
+                centre: c,
+                motion: Motion::Fixed,
+            }
+        })
+        .collect();
+    let n = bodies.len();
+    fluid.set_immersed(ImmersedBoundaries::new(
+        &grid,
+        bodies,
+        ForcingParams::default(),
+    )?);
+    fluid.set_velocity(|a, _| if a == Axis::X { u_s } else { 0.0 });
+    let scale = if two_d {
+        mu * u_s * h
+    } else {
+        3.0 * PI * mu * diameter * u_s
+    };
+    let mean_fx = |f: &Fluid| {
+        f.immersed()
+            .unwrap()
+            .loads()
+            .iter()
+            .map(|l| l.force[0])
+            .sum::<f64>()
+            / n as f64
+    };
+    let mut previous = f64::INFINITY;
+    let max_steps = 100_000;
+    let mut checks = 0;
+    loop {
+        for _ in 0..100 {
+            fluid.step()?;
+        }
+        checks += 1;
+        let k = mean_fx(&fluid) / scale;
+        let tol = if re > 0.0 { 1e-5 } else { 1e-7 };
+        if ((k - previous).abs() < tol * k.abs() && checks > 2) || fluid.steps() >= max_steps {
+            break;
+        }
+        previous = k;
+    }
+    let ib = fluid.immersed().unwrap();
+    let mean = |f: &dyn Fn(&ibm::immersed::BodyLoads) -> [f64; 3]| {
+        let mut m = [0.0; 3];
+        for l in ib.loads() {
+            let v = f(l);
+            for a in 0..3 {
+                m[a] += v[a] / n as f64;
+            }
+        }
+        m
+    };
+    let per_length = if two_d { 1.0 / h } else { 1.0 };
+    let force = mean(&|l| l.force).map(|v| v * per_length);
+    let torque = mean(&|l| l.torque).map(|v| v * per_length);
+    let k_total = if two_d {
+        force[0] / (mu * u_s)
+    } else {
+        force[0] / (3.0 * PI * mu * diameter * u_s)
+    };
+    // Fluid-phase mean: x-faces outside every body.
+    let (mut sum, mut count) = (0.0, 0usize);
+    let u = &fluid.velocity()[0];
+    for k in 0..cells[2] as isize {
+        for j in 0..cells[1] as isize {
+            for i in 0..cells[0] as isize {
+                let x = grid.position(ibm::Location::Face(Axis::X), i, j, k);
+                let inside = ib.bodies().iter().any(|b| {
+                    let d: f64 = (0..if two_d { 2 } else { 3 })
+                        .map(|a| {
+                            let mut dx = (x[a] - b.centre[a]).abs();
+                            dx = dx.min(length - dx);
+                            dx * dx
+                        })
+                        .sum();
+                    d.sqrt() < b.shape.radius()
+                });
+                if !inside {
+                    sum += u.at(i, j, k);
+                    count += 1;
+                }
+            }
+        }
+    }
+    let cell_volume: f64 = grid.lengths().iter().product();
+    Ok(PeriodicArrayReport {
+        lattice: lattice.name().into(),
+        phi: n as f64
+            * if two_d {
+                PI * diameter * diameter / 4.0 * h
+            } else {
+                PI * diameter.powi(3) / 6.0
+            }
+            / cell_volume,
+        re,
+        d_over_dx: diameter / h,
+        n_particles: n,
+        cells,
+        k_total,
+        f_drag: (1.0 - phi) * k_total,
+        u_superficial: u.sum() / grid.cells() as f64,
+        u_fluid_mean: sum / count as f64,
+        mean_pressure_gradient: fluid.mean_pressure_gradient().unwrap(),
+        force_per_particle: force,
+        torque_per_particle: torque,
+        lift_per_particle: [0.0, force[1], force[2]],
+        marker_slip_max: ib.max_slip / u_s,
+        steps: fluid.steps(),
+        wall_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct RotateReport {
+    pub re_omega: f64,
+    pub d_over_dx: f64,
+    /// Box side in diameters.
+    pub box_diameters: f64,
+    /// Hydrodynamic torque on the sphere about the rotation axis (N m).
+    pub torque: f64,
+    /// 8πμa³Ω.
+    pub torque_stokes: f64,
+    /// |torque| / torque_stokes.
+    pub ratio: f64,
+    pub steps: u64,
+    pub wall_s: f64,
+}
+
+/// A sphere rotating about z at Ω in a periodic box of 6 diameters, Re_ω = Ω d²/ν
+/// (advection on for Re_ω > 0). The periodic images change the torque by O((a/L)³) ≈ 0.1 %.
+pub fn rotating_sphere(
+    re_omega: f64,
+    d_over_dx: f64,
+) -> Result<RotateReport, Box<dyn std::error::Error>> {
+    let start = Instant::now();
+    if !(re_omega > 0.0 && re_omega.is_finite()) {
+        return Err(format!("--re-omega {re_omega}: allowed > 0").into());
+    }
+    let box_diameters = 6.0;
+    let n = (box_diameters * d_over_dx).round() as usize;
+    let h = 1.0;
+    let diameter = d_over_dx * h;
+    let (rho, mu) = (1.0, 1.0);
+    let omega = re_omega * mu / (rho * diameter * diameter);
+    let grid = Grid::new([n; 3], h)?;
+    // Explicit diffusion: Crank–Nicolson at Δt ~ h²/ν leaves a large marker slip
+    // (T/T_Stokes = 0.86 instead of 1.03 at D/h = 8), so the spin-up is paid in steps.
+    let params = FluidParams {
+        density: rho,
+        viscosity: mu,
+        advection: true,
+        time_step: TimeStepControl::Adaptive {
+            cfl: 0.5,
+            fourier: 0.15,
+            max_dt: f64::INFINITY,
+        },
+        ..Default::default()
+    };
+    let mut fluid = Fluid::new(grid.clone(), BoundaryConditions::periodic(), params)?;
+    let c = 0.5 * n as f64 * h + 0.137 * h;
+    let body = Body {
+        shape: Shape::Sphere {
+            radius: 0.5 * diameter,
+        },
+        centre: [c, c, c],
+        motion: Motion::Rotating {
+            angular_velocity: [0.0, 0.0, omega],
+        },
+    };
+    fluid.set_immersed(ImmersedBoundaries::new(
+        &grid,
+        vec![body],
+        ForcingParams::default(),
+    )?);
+    let stokes = 8.0 * PI * mu * (0.5 * diameter).powi(3) * omega;
+    let mut previous = f64::INFINITY;
+    loop {
+        for _ in 0..100 {
+            fluid.step()?;
+        }
+        let t = fluid.immersed().unwrap().loads()[0].torque[2];
+        if (t - previous).abs() < 1e-6 * t.abs() || fluid.steps() >= 100_000 {
+            break;
+        }
+        previous = t;
+    }
+    let torque = fluid.immersed().unwrap().loads()[0].torque[2];
+    Ok(RotateReport {
+        re_omega,
+        d_over_dx,
+        box_diameters,
+        torque,
+        torque_stokes: stokes,
+        ratio: torque.abs() / stokes,
+        steps: fluid.steps(),
+        wall_s: start.elapsed().as_secs_f64(),
+    })
+}
