@@ -46,3 +46,11 @@ fn simple_cubic_stokes_array_converges_to_zick_homsy() {
     // The two measures of the total force agree to within the direct-forcing slip effect.
     assert!((coarse.k_pressure_gradient / coarse.k_total - 1.0).abs() < 0.05);
 }
+
+/// Rotating sphere at Re_ω = 0.1 in a periodic box of 6 diameters (image correction
+/// O((a/L)³) ≈ 0.1 %): torque within 3 % of 8πμa³Ω at D/h = 8 (measured +2.6 %).
+#[test]
+fn rotating_sphere_torque_matches_stokes() {
+    let r = ibmdem::cases::arrays::rotating_sphere(0.1, 8.0).unwrap();
+    assert!((r.ratio - 1.0).abs() < 0.03, "T/T_Stokes = {}", r.ratio);
+}
