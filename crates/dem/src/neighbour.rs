@@ -74,7 +74,8 @@ impl NeighbourList {
                 hi[k] = l;
                 dims[k] = ((l / cell).floor() as usize).max(1);
             } else {
-                dims[k] = (((hi[k] - lo[k]) / cell).floor() as usize + 1).max(1);
+                // Cells at least one cut-off wide (the last cell absorbs the remainder).
+                dims[k] = (((hi[k] - lo[k]) / cell).floor() as usize).max(1);
             }
         }
         let brute = n < 64 || (0..3).any(|k| periodic[k].is_some() && dims[k] < 3);

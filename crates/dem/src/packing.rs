@@ -1,4 +1,6 @@
-//! Random packings in a fully periodic box, for resolved-particle drag calibration.
+//! Random packings: [`periodic`] (fully periodic box, for resolved-particle drag
+//! calibration) and [`pour`] (a bed poured under gravity onto a floor, periodic in x and
+//! y or between side walls, compacted towards a target solid fraction).
 //!
 //! Growth algorithm: N centres are placed at random, the radii are grown step by step
 //! towards `R (1 + gap / d)` while a frictionless, heavily damped DEM relaxes the
@@ -10,6 +12,7 @@ use crate::error::{in_range, positive, Error, Result};
 use crate::material::Material;
 use crate::neighbour::separation;
 use crate::system::{DemParams, DemSystem};
+use crate::wall::Wall;
 use rand::{rngs::StdRng, Rng, SeedableRng};
 use std::io::Write;
 
@@ -129,5 +132,150 @@ pub fn periodic(n: usize, radius: f64, phi: f64, min_gap: f64, seed: u64) -> Res
         allowed:
             "a fraction the growth relaxation reaches with this gap (try a smaller gap or phi)"
                 .into(),
+    })
+}
+
+/// A poured bed: sphere centres (m), the common radius, the box side in x and y, and the
+/// solid fraction of the settled layer between the floor and the highest particle top.
+#[derive(Clone, Debug)]
+pub struct PouredBed {
+    pub radius: f64,
+    pub box_side: f64,
+    pub centres: Vec<[f64; 3]>,
+    pub solid_fraction: f64,
+}
+
+impl PouredBed {
+    /// CSV `x,y,z,radius` with a header line.
+    pub fn write_csv(&self, path: &std::path::Path) -> Result<()> {
+        Packing {
+            box_length: self.box_side,
+            radius: self.radius,
+            centres: self.centres.clone(),
+        }
+        .write_csv(path)
+    }
+}
+
+/// Pour `n` equal spheres under gravity into a box of side `box_side` in x and y —
+/// periodic (`walls = false`) or between four side walls (`walls = true`) — onto a floor,
+/// settle, then compact by lowering the friction in steps while tapping the bed (a brief
+/// upward kick) until the solid fraction reaches `target_phi` or friction is zero.
+/// The bed fraction is N V_p / (A H) with H the height of the highest particle top.
+pub fn pour(
+    n: usize,
+    radius: f64,
+    box_side: f64,
+    walls: bool,
+    target_phi: f64,
+    seed: u64,
+) -> Result<PouredBed> {
+    positive("radius", radius)?;
+    positive("box_side", box_side)?;
+    in_range(
+        "target_phi",
+        target_phi,
+        0.0,
+        0.64,
+        "0 <= phi <= 0.64 (random close packing)",
+    )?;
+    if box_side < 4.0 * radius {
+        return Err(Error::InvalidParameter {
+            name: "box_side",
+            value: box_side,
+            allowed: ">= 4 radii".into(),
+        });
+    }
+    let mut material = Material {
+        restitution: 0.3,
+        friction: 0.5,
+        ..Material::default()
+    };
+    let periodic = if walls {
+        [None; 3]
+    } else {
+        [Some(box_side), Some(box_side), None]
+    };
+    let params = DemParams {
+        gravity: [0.0, 0.0, -9.81],
+        periodic,
+        ..Default::default()
+    };
+    let mut sys = DemSystem::new(vec![material], params)?;
+    // Random loose column: a coarse lattice of sites with jitter, three diameters apart vertically.
+    let per_layer = ((box_side / (2.2 * radius)).floor() as usize).max(1);
+    let mut rng = StdRng::seed_from_u64(seed);
+    let pitch = box_side / per_layer as f64;
+    for k in 0..n {
+        let layer = k / (per_layer * per_layer);
+        let (i, j) = (
+            (k % (per_layer * per_layer)) % per_layer,
+            (k % (per_layer * per_layer)) / per_layer,
+        );
+        let jitter = 0.5 * (pitch - 2.0 * radius);
+        let x = [
+            (i as f64 + 0.5) * pitch + rng.random_range(-jitter..=jitter),
+            (j as f64 + 0.5) * pitch + rng.random_range(-jitter..=jitter),
+            radius * (1.5 + 3.0 * layer as f64),
+        ];
+        sys.add_particle(x, [0.0; 3], radius, 0)?;
+    }
+    sys.add_wall(Wall::floor(0.0, 0))?;
+    if walls {
+        for (p, nrm) in [
+            ([0.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
+            ([box_side, 0.0, 0.0], [-1.0, 0.0, 0.0]),
+            ([0.0, 0.0, 0.0], [0.0, 1.0, 0.0]),
+            ([0.0, box_side, 0.0], [0.0, -1.0, 0.0]),
+        ] {
+            sys.add_wall(Wall {
+                point: p,
+                normal: nrm,
+                ..Wall::floor(0.0, 0)
+            })?;
+        }
+    }
+    sys.initialise()?;
+    let fraction = |s: &DemSystem| {
+        let top = s
+            .particles
+            .position
+            .iter()
+            .map(|p| p[2])
+            .fold(0.0, f64::max)
+            + radius;
+        n as f64 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / (box_side * box_side * top)
+    };
+    let settle = |s: &mut DemSystem| -> Result<()> {
+        for _ in 0..200 {
+            for _ in 0..200 {
+                s.step()?;
+            }
+            let vmax = s
+                .particles
+                .velocity
+                .iter()
+                .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+                .fold(0.0, f64::max);
+            if vmax < 1e-3 {
+                break;
+            }
+        }
+        Ok(())
+    };
+    settle(&mut sys)?;
+    while fraction(&sys) < target_phi && material.friction > 0.0 {
+        material.friction = (material.friction - 0.1).max(0.0);
+        sys.set_material(0, material)?;
+        for v in &mut sys.particles.velocity {
+            v[2] += 0.05;
+        }
+        settle(&mut sys)?;
+    }
+    Ok(PouredBed {
+        radius,
+        box_side,
+        solid_fraction: fraction(&sys),
+        centres: sys.particles.position.clone(),
     })
 }

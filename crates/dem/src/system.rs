@@ -287,6 +287,24 @@ impl DemSystem {
         Ok(())
     }
 
+    /// Replace material `index` (e.g. to lower the friction while compacting a bed).
+    pub fn set_material(&mut self, index: usize, material: Material) -> Result<()> {
+        material.validate()?;
+        if index >= self.materials.len() {
+            return Err(Error::InvalidParameter {
+                name: "material",
+                value: index as f64,
+                allowed: format!("0..{}", self.materials.len()),
+            });
+        }
+        self.materials[index] = material;
+        let nm = self.materials.len();
+        self.pairs = (0..nm * nm)
+            .map(|k| PairMaterial::new(&self.materials[k / nm], &self.materials[k % nm]))
+            .collect();
+        Ok(())
+    }
+
     pub fn set_external_forces(&mut self, external: Box<dyn ExternalForces>) {
         self.external = Some(external);
     }

@@ -156,3 +156,69 @@ fn external_forces_hook() {
     let expected = 300.0 + 1e-3 * sys.time() / (sys.particles.mass[0] * mat.heat_capacity);
     assert!((sys.particles.temperature[0] - expected).abs() < 1e-9 * expected);
 }
+
+/// Pouring under gravity: the bed settles on the floor within its box, and compaction
+/// (friction lowered while tapping) raises the fraction towards the target.
+#[test]
+fn poured_bed_settles_and_compacts() {
+    for walls in [false, true] {
+        let r = 1e-3;
+        let bed = packing::pour(80, r, 10.0 * r, walls, 0.55, 5).unwrap();
+        assert_eq!(bed.centres.len(), 80);
+        assert!(
+            bed.centres.iter().all(|c| c[2] > 0.9 * r),
+            "above the floor"
+        );
+        if walls {
+            assert!(bed
+                .centres
+                .iter()
+                .all(|c| c[0] > 0.9 * r && c[0] < 9.1 * r && c[1] > 0.9 * r && c[1] < 9.1 * r));
+        }
+        assert!(
+            bed.solid_fraction > 0.45 && bed.solid_fraction < 0.66,
+            "walls {walls}: phi = {}",
+            bed.solid_fraction
+        );
+    }
+}
+
+/// The cell-list build finds exactly the pairs a brute-force search finds, on periodic
+/// and bounded axes (regression: cells narrower than the cut-off on a bounded axis).
+#[test]
+fn cell_lists_find_every_pair() {
+    use dem::neighbour::{separation, NeighbourList};
+    use rand::{rngs::StdRng, Rng, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(3);
+    let n = 400;
+    let l = 0.02;
+    let pos: Vec<[f64; 3]> = (0..n)
+        .map(|_| {
+            [
+                rng.random_range(0.0..l),
+                rng.random_range(0.0..l),
+                rng.random_range(0.0..0.013),
+            ]
+        })
+        .collect();
+    let radius: Vec<f64> = (0..n).map(|_| rng.random_range(0.8e-3..1.2e-3)).collect();
+    for periodic in [[Some(l), Some(l), None], [None; 3]] {
+        let skin = 2e-4;
+        let mut list = NeighbourList::default();
+        list.build(&pos, &radius, skin, &periodic, 0.0);
+        for i in 0..n {
+            let mine: Vec<u32> = list.entries[list.offsets[i]..list.offsets[i + 1]]
+                .iter()
+                .map(|e| e.j)
+                .collect();
+            let expected: Vec<u32> = (0..n as u32)
+                .filter(|&j| {
+                    let d = separation(pos[i], pos[j as usize], &periodic);
+                    let r = radius[i] + radius[j as usize] + skin;
+                    j as usize != i && d[0] * d[0] + d[1] * d[1] + d[2] * d[2] < r * r
+                })
+                .collect();
+            assert_eq!(mine, expected, "particle {i}, periodic {periodic:?}");
+        }
+    }
+}
