@@ -4,7 +4,11 @@
 //!
 //! `cargo run --release --example validate_sc_array`
 
-use ibmdem::cases::arrays::simple_cubic_stokes;
+use ibmdem::cases::arrays::{periodic_array, Lattice};
+
+fn simple_cubic_stokes(phi: f64, d_over_dx: f64) -> ibmdem::cases::arrays::PeriodicArrayReport {
+    periodic_array(Lattice::SimpleCubic, phi, 0.0, d_over_dx).expect("run")
+}
 
 fn main() {
     let mut ok = true;
@@ -13,13 +17,13 @@ fn main() {
     for (c, zh) in [(0.064, 2.810), (0.216, 7.442)] {
         let mut errors = Vec::new();
         for d in [8.0, 12.0, 16.0] {
-            let r = simple_cubic_stokes(c, d).expect("run");
+            let r = simple_cubic_stokes(c, d);
             let e = r.k_total / zh - 1.0;
             errors.push((r.d_over_dx, e.abs()));
             println!(
                 "| {c} | {:.2} | {}³ | {:.4} | {:.4} | {zh} | {:+.2} % | {} | {:.1} |",
                 r.d_over_dx,
-                r.cells_per_side,
+                r.cells[0],
                 r.k_total,
                 r.k_pressure_gradient,
                 100.0 * e,

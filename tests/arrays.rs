@@ -2,7 +2,11 @@
 //! c = 0.064 at D/h ≈ 8 within the documented band, and the error falls at D/h ≈ 12.
 //! The D/h = 16 acceptance run is `cargo run --release --example validate_sc_array`.
 
-use ibmdem::cases::arrays::simple_cubic_stokes;
+use ibmdem::cases::arrays::{periodic_array, Lattice};
+
+fn simple_cubic_stokes(phi: f64, d_over_dx: f64) -> ibmdem::cases::arrays::PeriodicArrayReport {
+    periodic_array(Lattice::SimpleCubic, phi, 0.0, d_over_dx).expect("run")
+}
 
 fn reference() -> toml::Table {
     include_str!("../validation/zick_homsy_1982.toml")
@@ -25,8 +29,8 @@ fn zick_homsy(c: f64) -> f64 {
 fn simple_cubic_stokes_array_converges_to_zick_homsy() {
     let band = reference()["tolerance_d8"].as_float().unwrap();
     let k_ref = zick_homsy(0.064);
-    let coarse = simple_cubic_stokes(0.064, 8.0).unwrap();
-    let fine = simple_cubic_stokes(0.064, 12.0).unwrap();
+    let coarse = simple_cubic_stokes(0.064, 8.0);
+    let fine = simple_cubic_stokes(0.064, 12.0);
     let (e8, e12) = (
         (coarse.k_total / k_ref - 1.0).abs(),
         (fine.k_total / k_ref - 1.0).abs(),

@@ -109,6 +109,20 @@ impl Field {
             });
     }
 
+    /// Copy a dense array of the whole interior (x fastest) into the field; ghosts untouched.
+    pub fn copy_interior_from(&mut self, dense: &[f64]) {
+        let [nx, ny, _] = self.n;
+        assert_eq!(dense.len(), nx * ny * self.n[2]);
+        let (g, sy) = (self.ghost, self.stride[1]);
+        self.interior_planes_mut().for_each(|(k, plane)| {
+            for j in 0..ny {
+                let po = g + (j + g) * sy;
+                let src = nx * (j + ny * k);
+                plane[po..po + nx].copy_from_slice(&dense[src..src + nx]);
+            }
+        });
+    }
+
     /// Fill every value (ghosts included) with `value`.
     pub fn fill(&mut self, value: f64) {
         self.data.fill(value);

@@ -583,7 +583,7 @@ impl Fluid {
             &mut self.work.poisson_rhs,
         );
         let info = self.pressure_solver.solve(&mut self.work.poisson_rhs)?;
-        scatter_sum_from_zero(&self.work.poisson_rhs, &mut self.work.phi);
+        self.work.phi.copy_interior_from(&self.work.poisson_rhs);
         self.bcs.fill_scalar_ghosts(&self.grid, &mut self.work.phi);
         Ok(info.rhs_mean * stage_dt / rho)
     }
@@ -798,19 +798,6 @@ fn scatter_sum(now: &Field, dense: &[f64], shape: [usize; 3], star: &mut Field) 
                 }
             }
         });
-}
-
-/// Copy a dense interior array into a field (ghosts untouched).
-fn scatter_sum_from_zero(dense: &[f64], field: &mut Field) {
-    let [nx, ny, _] = field.n();
-    let g = field.ghost();
-    let sy = field.stride()[1];
-    field.interior_planes_mut().for_each(|(k, plane)| {
-        for j in 0..ny {
-            let po = g + (j + g) * sy;
-            plane[po..po + nx].copy_from_slice(&dense[nx * (j + ny * k)..nx * (j + ny * k) + nx]);
-        }
-    });
 }
 
 /// For the face-located component `c` on a bounded axis: the known boundary increments

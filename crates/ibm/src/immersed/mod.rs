@@ -282,6 +282,35 @@ fn wrap(i: isize, n: usize, periodic: bool) -> isize {
     }
 }
 
+/// Visit the stencil nodes of the point `x`: `f(i, j, k, weight)`.
+fn for_each_node(
+    grid: &Grid,
+    kernel: Kernel,
+    location: Location,
+    x: [f64; 3],
+    periodic: [bool; 3],
+    mut f: impl FnMut(isize, isize, isize, f64),
+) -> Option<()> {
+    let st = stencil(grid, kernel, location, x, periodic)?;
+    let w = [0, 1, 2].map(|a| if grid.n[a] == 1 { 1 } else { kernel.width() });
+    for c in 0..w[2] {
+        let k = wrap(st[2].0 + c as isize, grid.n[2], periodic[2]);
+        for b in 0..w[1] {
+            let j = wrap(st[1].0 + b as isize, grid.n[1], periodic[1]);
+            let wjk = st[1].1[b] * st[2].1[c];
+            for a in 0..w[0] {
+                f(
+                    wrap(st[0].0 + a as isize, grid.n[0], periodic[0]),
+                    j,
+                    k,
+                    st[0].1[a] * wjk,
+                );
+            }
+        }
+    }
+    Some(())
+}
+
 /// Kernel-weighted value of `field` (at `location`) at the point `x` (m).
 pub fn interpolate(
     grid: &Grid,
@@ -291,25 +320,16 @@ pub fn interpolate(
     x: [f64; 3],
     periodic: [bool; 3],
 ) -> Option<f64> {
-    let st = stencil(grid, kernel, location, x, periodic)?;
-    let w = [0, 1, 2].map(|a| if grid.n[a] == 1 { 1 } else { kernel.width() });
     let mut sum = 0.0;
-    for c in 0..w[2] {
-        let k = wrap(st[2].0 + c as isize, grid.n[2], periodic[2]);
-        for b in 0..w[1] {
-            let j = wrap(st[1].0 + b as isize, grid.n[1], periodic[1]);
-            let wjk = st[1].1[b] * st[2].1[c];
-            for a in 0..w[0] {
-                let i = wrap(st[0].0 + a as isize, grid.n[0], periodic[0]);
-                sum += st[0].1[a] * wjk * field.at(i, j, k);
-            }
-        }
-    }
+    for_each_node(grid, kernel, location, x, periodic, |i, j, k, w| {
+        sum += w * field.at(i, j, k)
+    })?;
     Some(sum)
 }
 
 /// Spread a point quantity: `field += value · ΔV / h³ · δ_h(x − x_ijk)` — the adjoint of
 /// [`interpolate`] in the inner products Σ_l ΔV_l (·) and Σ_ijk h³ (·).
+#[allow(clippy::too_many_arguments)]
 pub fn spread(
     grid: &Grid,
     kernel: Kernel,
@@ -320,23 +340,11 @@ pub fn spread(
     volume: f64,
     periodic: [bool; 3],
 ) -> Option<()> {
-    let st = stencil(grid, kernel, location, x, periodic)?;
-    let w = [0, 1, 2].map(|a| if grid.n[a] == 1 { 1 } else { kernel.width() });
-    let cell = grid.h.powi(3);
-    let scale = value * volume / cell;
-    for c in 0..w[2] {
-        let k = wrap(st[2].0 + c as isize, grid.n[2], periodic[2]);
-        for b in 0..w[1] {
-            let j = wrap(st[1].0 + b as isize, grid.n[1], periodic[1]);
-            let wjk = st[1].1[b] * st[2].1[c];
-            for a in 0..w[0] {
-                let i = wrap(st[0].0 + a as isize, grid.n[0], periodic[0]);
-                let o = field.idx(i, j, k);
-                field.data_mut()[o] += scale * st[0].1[a] * wjk;
-            }
-        }
-    }
-    Some(())
+    let scale = value * volume / grid.h.powi(3);
+    for_each_node(grid, kernel, location, x, periodic, |i, j, k, w| {
+        let o = field.idx(i, j, k);
+        field.data_mut()[o] += scale * w;
+    })
 }
 
 #[cfg(test)]
