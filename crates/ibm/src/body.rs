@@ -15,17 +15,14 @@ impl Shape {
     }
 }
 
-/// Prescribed motion (free motion comes with the coupled DEM).
+/// Prescribed motion that keeps the body in place (its markers fixed on the grid).
+/// Translating and free bodies (which move their markers) come with the coupled DEM.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Motion {
     Fixed,
     /// Rotation about the centre at angular velocity ω (rad/s).
     Rotating {
         angular_velocity: [f64; 3],
-    },
-    /// Translation at velocity U (m/s).
-    Translating {
-        velocity: [f64; 3],
     },
 }
 
@@ -38,11 +35,10 @@ pub struct Body {
 }
 
 impl Body {
-    /// Rigid-body velocity at point x (m/s): U + ω × (x − c).
+    /// Rigid-body velocity at point x (m/s): ω × (x − c).
     pub fn velocity_at(&self, x: [f64; 3]) -> [f64; 3] {
         match self.motion {
             Motion::Fixed => [0.0; 3],
-            Motion::Translating { velocity } => velocity,
             Motion::Rotating {
                 angular_velocity: w,
             } => {

@@ -564,7 +564,6 @@ impl Fluid {
         let periodic = Axis::ALL.map(|a| self.bcs.is_periodic(a));
         let ib = self.immersed.as_mut().expect("checked by the caller");
         ib.force_stage(
-            &self.grid,
             &mut self.work.velocity_star,
             self.components,
             periodic,

@@ -7,8 +7,10 @@
 //! each interpolating the current u*, setting F_l = (U_body − U_l)/(2αΔt) at every
 //! marker, spreading it and adding it to u*. The force the fluid exerts on a body is the
 //! reaction −ρ Σ_l F_l ΔV_l (summed over the passes), averaged over the step with the
-//! stage weights 2α_k; for the prescribed constant kinematics supported here the
-//! momentum of the fluid inside the body is constant, so that term vanishes.
+//! stage weights 2α_k; for the prescribed kinematics supported here (fixed, rotating in
+//! place) the momentum of the fluid inside the body is constant, so that term vanishes.
+//! The markers do not move, so their stencils (flat field offsets and tensor weights of
+//! every component) are computed once; interpolation runs in parallel over markers.
 
 pub mod kernel;
 pub mod markers;
@@ -49,6 +51,31 @@ pub struct BodyLoads {
     pub torque: [f64; 3],
 }
 
+/// Cached stencils of one body and one velocity component.
+#[derive(Clone, Debug, Default)]
+struct Stencils {
+    nodes: usize,
+    offsets: Vec<usize>,
+    weights: Vec<f64>,
+}
+
+impl Stencils {
+    fn interpolate(&self, data: &[f64], marker: usize) -> f64 {
+        let r = marker * self.nodes..(marker + 1) * self.nodes;
+        self.offsets[r.clone()]
+            .iter()
+            .zip(&self.weights[r])
+            .map(|(&o, &w)| w * data[o])
+            .sum()
+    }
+    fn spread(&self, data: &mut [f64], marker: usize, amount: f64) {
+        let r = marker * self.nodes..(marker + 1) * self.nodes;
+        for (&o, &w) in self.offsets[r.clone()].iter().zip(&self.weights[r]) {
+            data[o] += amount * w;
+        }
+    }
+}
+
 /// Bodies, their markers and the forcing state.
 pub struct ImmersedBoundaries {
     pub params: ForcingParams,
@@ -59,8 +86,20 @@ pub struct ImmersedBoundaries {
     loads: Vec<BodyLoads>,
     /// Marker forces of the current pass, per body (allocated once).
     scratch: Vec<Vec<[f64; 3]>>,
+    /// Per body, per component: for every marker, `nodes` flat field offsets and weights.
+    stencils: Vec<[Stencils; 3]>,
     /// Largest |U_body − U| at the markers before the last forcing pass (m/s).
     pub max_slip: f64,
+    /// The periodicity the stencils were built for.
+    periodic: [bool; 3],
+    /// h³ (m³).
+    cell_volume: f64,
+}
+
+/// Stencils wrap on every axis here; bounded axes need the (not yet implemented)
+/// near-wall kernel treatment and are checked against the ghost layers when forcing.
+fn periodic_for_stencils(_grid: &Grid) -> [bool; 3] {
+    [true; 3]
 }
 
 impl ImmersedBoundaries {
@@ -115,6 +154,35 @@ impl ImmersedBoundaries {
             .iter()
             .map(|m| vec![[0.0; 3]; m.offsets.len()])
             .collect();
+        let periodic = periodic_for_stencils(grid);
+        let probe = Field::zeros(grid);
+        let mut stencils = Vec::with_capacity(n);
+        for (b, body) in bodies.iter().enumerate() {
+            stencils.push(Axis::ALL.map(|c| {
+                let mut st = Stencils::default();
+                for o in &markers[b].offsets {
+                    let x = [
+                        body.centre[0] + o[0],
+                        body.centre[1] + o[1],
+                        body.centre[2] + o[2],
+                    ];
+                    let before = st.offsets.len();
+                    for_each_node(
+                        grid,
+                        params.kernel,
+                        Location::Face(c),
+                        x,
+                        periodic,
+                        |i, j, k, w| {
+                            st.offsets.push(probe.idx(i, j, k));
+                            st.weights.push(w);
+                        },
+                    );
+                    st.nodes = st.offsets.len() - before;
+                }
+                st
+            }));
+        }
         Ok(ImmersedBoundaries {
             params,
             bodies,
@@ -122,7 +190,10 @@ impl ImmersedBoundaries {
             accumulating: vec![BodyLoads::default(); n],
             loads: vec![BodyLoads::default(); n],
             scratch,
+            stencils,
             max_slip: 0.0,
+            periodic,
+            cell_volume: grid.h.powi(3),
         })
     }
 
@@ -139,11 +210,11 @@ impl ImmersedBoundaries {
 
     /// Multi-direct forcing of the predicted velocity `star` over one stage of length
     /// `stage_dt`; `weight` = 2α_k for the step average; `density` ρ (kg/m³). Each pass
-    /// interpolates every marker from the same field, then spreads all the forces.
+    /// interpolates every marker from the same field (in parallel), then spreads all the
+    /// forces.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn force_stage(
         &mut self,
-        grid: &Grid,
         star: &mut [Field; 3],
         components: usize,
         periodic: [bool; 3],
@@ -151,60 +222,48 @@ impl ImmersedBoundaries {
         weight: f64,
         density: f64,
     ) -> Result<()> {
-        let kernel = self.params.kernel;
+        use rayon::prelude::*;
+        if periodic != self.periodic {
+            return Err(invalid("boundary conditions", format!("{periodic:?}"), "periodic on every axis for immersed bodies (near-wall kernels are not implemented yet)"));
+        }
         let mut slip: f64 = 0.0;
         for pass in 0..=self.params.corrections {
             for (b, body) in self.bodies.iter().enumerate() {
                 let set = &self.markers[b];
-                let forces = &mut self.scratch[b];
-                for (o, f) in set.offsets.iter().zip(forces.iter_mut()) {
-                    let x = [
-                        body.centre[0] + o[0],
-                        body.centre[1] + o[1],
-                        body.centre[2] + o[2],
-                    ];
-                    let target = body.velocity_at(x);
-                    for c in 0..components {
-                        let u = interpolate(
-                            grid,
-                            kernel,
-                            &star[c],
-                            Location::Face(Axis::ALL[c]),
-                            x,
-                            periodic,
-                        )
-                        .ok_or_else(|| {
-                            invalid(
-                                "body position",
-                                format!("{:?}", body.centre),
-                                "kernel support inside the domain or its ghost layers",
-                            )
-                        })?;
-                        f[c] = (target[c] - u) / stage_dt;
-                        if pass == self.params.corrections {
-                            slip = slip.max((target[c] - u).abs());
+                let stencils = &self.stencils[b];
+                let fields: Vec<&[f64]> = star.iter().map(|f| f.data()).collect();
+                let pass_slip = self.scratch[b]
+                    .par_iter_mut()
+                    .zip(set.offsets.par_iter())
+                    .enumerate()
+                    .map(|(m, (f, o))| {
+                        let x = [
+                            body.centre[0] + o[0],
+                            body.centre[1] + o[1],
+                            body.centre[2] + o[2],
+                        ];
+                        let target = body.velocity_at(x);
+                        let mut s: f64 = 0.0;
+                        for c in 0..components {
+                            let u = stencils[c].interpolate(fields[c], m);
+                            f[c] = (target[c] - u) / stage_dt;
+                            s = s.max((target[c] - u).abs());
                         }
-                    }
+                        s
+                    })
+                    .reduce(|| 0.0, f64::max);
+                if pass == self.params.corrections {
+                    slip = slip.max(pass_slip);
                 }
             }
-            for (b, body) in self.bodies.iter().enumerate() {
-                let set = &self.markers[b];
-                for (o, f) in set.offsets.iter().zip(&self.scratch[b]) {
-                    let x = [
-                        body.centre[0] + o[0],
-                        body.centre[1] + o[1],
-                        body.centre[2] + o[2],
-                    ];
+            for (b, set) in self.markers.iter().enumerate() {
+                let cell = self.cell_volume;
+                for (m, (o, f)) in set.offsets.iter().zip(&self.scratch[b]).enumerate() {
                     for c in 0..components {
-                        spread(
-                            grid,
-                            kernel,
-                            &mut star[c],
-                            Location::Face(Axis::ALL[c]),
-                            x,
-                            f[c] * stage_dt,
-                            set.volume,
-                            periodic,
+                        self.stencils[b][c].spread(
+                            star[c].data_mut(),
+                            m,
+                            f[c] * stage_dt * set.volume / cell,
                         );
                     }
                     // Reaction on the body: −ρ F ΔV, and its moment about the centre.
