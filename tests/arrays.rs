@@ -58,3 +58,81 @@ fn rotating_sphere_torque_matches_stokes() {
     let r = ibmdem::cases::arrays::rotating_sphere(0.1, 8.0).unwrap();
     assert!((r.ratio - 1.0).abs() < 0.03, "T/T_Stokes = {}", r.ratio);
 }
+
+/// Hard cases: two fixed spheres one cell apart (their marker stencils overlap) stay
+/// stable with a divergence-free field and equal drag; a sphere straddling the periodic
+/// boundary gives the same drag as a centred one; overlapping bodies are refused.
+#[test]
+fn close_pairs_periodic_straddling_and_overlap() {
+    use ibm::body::{Body, Motion, Shape};
+    use ibm::diagnostics::scaled_divergence;
+    use ibm::immersed::{ForcingParams, ImmersedBoundaries};
+    use ibm::{Axis, BoundaryConditions, Fluid, FluidParams, Grid, MeanFlowControl};
+    let run = |centres: &[[f64; 3]]| {
+        let grid = Grid::new([24, 16, 16], 1.0).unwrap();
+        let params = FluidParams {
+            advection: false,
+            viscosity: 1.0,
+            mean_flow: Some(MeanFlowControl {
+                axis: Axis::X,
+                bulk_velocity: 1.0,
+            }),
+            ..Default::default()
+        };
+        let mut f = Fluid::new(grid.clone(), BoundaryConditions::periodic(), params).unwrap();
+        let bodies = centres
+            .iter()
+            .map(|&c| Body {
+                shape: Shape::Sphere { radius: 3.0 },
+                centre: c,
+                motion: Motion::Fixed,
+            })
+            .collect();
+        f.set_immersed(ImmersedBoundaries::new(&grid, bodies, ForcingParams::default()).unwrap());
+        for _ in 0..300 {
+            f.step().unwrap();
+        }
+        assert!(scaled_divergence(f.velocity(), f.grid()) <= 1e-12);
+        f.immersed()
+            .unwrap()
+            .loads()
+            .iter()
+            .map(|l| l.force[0])
+            .collect::<Vec<_>>()
+    };
+    // Side by side across the flow, surfaces 1 cell apart (centre distance 7 h).
+    let pair = run(&[[12.0, 4.5, 8.0], [12.0, 11.5, 8.0]]);
+    assert!(pair.iter().all(|f| f.is_finite() && *f > 0.0));
+    assert!(
+        (pair[0] / pair[1] - 1.0).abs() < 1e-3,
+        "symmetric pair forces {pair:?}"
+    );
+    // One sphere centred vs the same sphere straddling the x boundary (shifted by half the box).
+    let centred = run(&[[12.3, 8.2, 8.1]]);
+    let straddling = run(&[[0.3, 8.2, 8.1]]);
+    assert!(
+        (centred[0] / straddling[0] - 1.0).abs() < 1e-9,
+        "{centred:?} vs {straddling:?}"
+    );
+    // Overlapping fixed bodies and a body outside the domain are errors.
+    let grid = Grid::new([24, 16, 16], 1.0).unwrap();
+    let sphere = |c| Body {
+        shape: Shape::Sphere { radius: 3.0 },
+        centre: c,
+        motion: Motion::Fixed,
+    };
+    let e = ImmersedBoundaries::new(
+        &grid,
+        vec![sphere([5.0, 8.0, 8.0]), sphere([10.0, 8.0, 8.0])],
+        ForcingParams::default(),
+    )
+    .err()
+    .unwrap();
+    assert!(e.to_string().contains("overlap"), "{e}");
+    assert!(ImmersedBoundaries::new(
+        &grid,
+        vec![sphere([30.0, 8.0, 8.0])],
+        ForcingParams::default()
+    )
+    .is_err());
+}

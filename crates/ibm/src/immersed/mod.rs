@@ -149,6 +149,25 @@ impl ImmersedBoundaries {
                 }
             });
         }
+        // Fixed bodies must not overlap (minimum image on every axis: bodies need periodic boxes).
+        for i in 0..bodies.len() {
+            for j in i + 1..bodies.len() {
+                let mut d2 = 0.0;
+                for a in 0..if grid.is_two_dimensional() { 2 } else { 3 } {
+                    let mut d = (bodies[i].centre[a] - bodies[j].centre[a]).abs();
+                    d = d.min(lengths[a] - d);
+                    d2 += d * d;
+                }
+                let touch = bodies[i].shape.radius() + bodies[j].shape.radius();
+                if d2.sqrt() < touch {
+                    return Err(invalid(
+                        "bodies",
+                        format!("{i} and {j} at centre distance {:.4e} m", d2.sqrt()),
+                        format!("no overlap: distance >= R_i + R_j = {touch:.4e} m"),
+                    ));
+                }
+            }
+        }
         let n = bodies.len();
         let scratch = markers
             .iter()
