@@ -75,6 +75,12 @@ pub struct PeriodicArrayReport {
     pub lift_per_particle: [f64; 3],
     /// Largest marker slip before the last forcing pass, relative to U_s.
     pub marker_slip_max: f64,
+    /// max|∇·u| h / max|u| at the end.
+    pub divergence: f64,
+    /// Last time step (s).
+    pub dt: f64,
+    /// Relative change of K over the last 100 steps (the steady-state residual).
+    pub residual: f64,
     pub steps: u64,
     pub wall_s: f64,
 }
@@ -113,7 +119,11 @@ pub fn periodic_array(
     // Unit positions in a box of side 1 (fractions) and the diameter in box units.
     let (sites, d_box): (Vec<[f64; 3]>, f64) = match lattice {
         Lattice::Random { particles, seed } => {
-            let p = dem::packing::periodic(particles, 0.5, phi, 0.1, seed)?;
+            let p = if phi <= 0.35 {
+                dem::packing::random_sequential(particles, 0.5, phi, 0.1, seed)?
+            } else {
+                dem::packing::periodic(particles, 0.5, phi, 0.1, seed)?
+            };
             (
                 p.centres
                     .iter()
@@ -222,14 +232,17 @@ pub fn periodic_array(
     let mut previous = f64::INFINITY;
     let max_steps = 100_000;
     let mut checks = 0;
+    let mut residual;
+    let mut dt = 0.0;
     loop {
         for _ in 0..100 {
-            fluid.step()?;
+            dt = fluid.step()?.dt;
         }
         checks += 1;
         let k = mean_fx(&fluid) / scale;
         let tol = if re > 0.0 { 1e-5 } else { 1e-7 };
-        if ((k - previous).abs() < tol * k.abs() && checks > 2) || fluid.steps() >= max_steps {
+        residual = ((k - previous) / k).abs();
+        if (residual < tol && checks > 2) || fluid.steps() >= max_steps {
             break;
         }
         previous = k;
@@ -308,6 +321,9 @@ pub fn periodic_array(
         torque_per_particle: torque,
         lift_per_particle: [0.0, force[1], force[2]],
         marker_slip_max: ib.max_slip / u_s,
+        divergence: ibm::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid()),
+        dt,
+        residual,
         steps: fluid.steps(),
         wall_s: start.elapsed().as_secs_f64(),
     })

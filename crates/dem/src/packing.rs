@@ -54,8 +54,61 @@ impl Packing {
     }
 }
 
+/// Random sequential addition (RSA): N equal spheres placed one by one at uniformly
+/// random positions in a periodic cube, each rejected if its surface comes within
+/// `min_gap` of an earlier sphere. Uncorrelated beyond the exclusion, so suitable for
+/// dilute random arrays (the RSA jamming limit is φ ≈ 0.38; up to 0.35 is allowed).
+pub fn random_sequential(
+    n: usize,
+    radius: f64,
+    phi: f64,
+    min_gap: f64,
+    seed: u64,
+) -> Result<Packing> {
+    positive("radius", radius)?;
+    in_range(
+        "phi",
+        phi,
+        1e-6,
+        0.35,
+        "0 < phi <= 0.35 (random sequential addition jams near 0.38; use `periodic` above)",
+    )?;
+    in_range("min_gap", min_gap, 0.0, radius, "0 <= gap <= R")?;
+    let box_length = (n as f64 * 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3) / phi).cbrt();
+    let per = [Some(box_length); 3];
+    let mut rng = StdRng::seed_from_u64(seed);
+    let exclusion = 2.0 * radius + min_gap;
+    let mut centres: Vec<[f64; 3]> = Vec::with_capacity(n);
+    let mut attempts = 0u64;
+    while centres.len() < n {
+        attempts += 1;
+        if attempts > 10_000_000 {
+            return Err(Error::InvalidParameter {
+                name: "phi",
+                value: phi,
+                allowed: "a fraction RSA reaches with this gap within 10^7 attempts".into(),
+            });
+        }
+        let x = [0; 3].map(|_| rng.random_range(0.0..box_length));
+        if centres.iter().all(|c| {
+            let d = separation(x, *c, &per);
+            d[0] * d[0] + d[1] * d[1] + d[2] * d[2] >= exclusion * exclusion
+        }) {
+            centres.push(x);
+        }
+    }
+    Ok(Packing {
+        box_length,
+        radius,
+        centres,
+    })
+}
+
 /// N equal spheres of radius `radius` in a periodic cube at solid fraction `phi`, every
-/// surface gap at least `min_gap`.
+/// surface gap at least `min_gap`. The growth protocol leaves every pair that met during
+/// growth at exactly the minimum gap (about 2.5 such neighbours per sphere at φ = 0.2,
+/// three times an equilibrium hard-sphere fluid): use [`random_sequential`] for dilute
+/// random arrays and this for dense ones.
 pub fn periodic(n: usize, radius: f64, phi: f64, min_gap: f64, seed: u64) -> Result<Packing> {
     positive("radius", radius)?;
     in_range(

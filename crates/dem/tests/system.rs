@@ -78,6 +78,11 @@ fn periodic_packing_honours_fraction_and_gap() {
         assert!(text.starts_with("x,y,z,radius"));
     }
     assert!(packing::periodic(10, 1e-3, 0.7, 0.0, 1).is_err());
+    // Random sequential addition: exact fraction, the gap, and no clustering at the gap.
+    let p = packing::random_sequential(60, 1e-3, 0.2, 1e-4, 2).unwrap();
+    assert!((p.solid_fraction() - 0.2).abs() < 1e-12);
+    assert!(p.min_gap() >= 1e-4 * (1.0 - 1e-9));
+    assert!(packing::random_sequential(60, 1e-3, 0.5, 0.0, 2).is_err());
 }
 
 /// A sphere spinning on a floor under gravity: constant-torque rolling resistance
