@@ -2,7 +2,7 @@
 //! drag-only F = F_d / (3πμ d U_s). Laws published through β use F = β d² / (18 μ ε φ);
 //! laws published as a total force use F_drag = ε F_total (see `convention`).
 
-use super::single::schiller_naumann_cd;
+use super::single::schiller_naumann_f;
 use super::{DragModel, Kind, ModelInfo, Range};
 use std::f64::consts::PI;
 
@@ -21,15 +21,6 @@ fn info(
     }
 }
 
-/// Single-particle F = C_d Re/24 with Schiller–Naumann at Re (F → 1 as Re → 0).
-fn sn_f(re: f64) -> f64 {
-    if re == 0.0 {
-        1.0
-    } else {
-        schiller_naumann_cd(re) * re / 24.0
-    }
-}
-
 /// Ergun (1952) via β = 150 φ² μ/(ε d²) + 1.75 φ ρ u / d: F = (150/18) φ/ε² + (1.75/18) Re_s/ε².
 pub fn ergun(re: f64, phi: f64) -> f64 {
     let eps = 1.0 - phi;
@@ -39,7 +30,7 @@ pub fn ergun(re: f64, phi: f64) -> f64 {
 /// Wen & Yu (1966) via β = ¾ C_d ρ ε φ u / d · ε^−2.65, C_d Schiller–Naumann at Re_s:
 /// F = (C_d Re_s / 24) ε^−3.65.
 pub fn wen_yu(re: f64, phi: f64) -> f64 {
-    sn_f(re) * (1.0 - phi).powf(-3.65)
+    schiller_naumann_f(re) * (1.0 - phi).powf(-3.65)
 }
 
 /// Gidaspow (1994): Ergun for ε ≤ 0.8, Wen–Yu above (discontinuous at ε = 0.8, as published).
@@ -202,57 +193,46 @@ pub fn models() -> Vec<DragModel> {
         DragModel {
             info: info("ergun", "S. Ergun (1952), Chem. Eng. Prog. 48:89; beta = 150 phi^2 mu/(eps d^2) + 1.75 phi rho u/d", Range::re_phi((0.0, 1.0e4), (0.2, 0.65)), BETA),
             f_drag: ergun,
-            cd: None,
         },
         DragModel {
             info: info("wen-yu", "C. Y. Wen & Y. H. Yu (1966), Chem. Eng. Prog. Symp. Ser. 62:100; beta = (3/4) C_d rho eps phi u/d eps^-2.65, C_d Schiller-Naumann at Re_s", Range::re_phi((0.0, 1.0e4), (0.0, 0.2)), BETA),
             f_drag: wen_yu,
-            cd: None,
         },
         DragModel {
             info: info("gidaspow", "D. Gidaspow (1994), Multiphase Flow and Fluidization, Academic Press: Ergun for eps <= 0.8, Wen-Yu above (switched)", Range::re_phi((0.0, 1.0e4), (0.0, 0.65)), BETA),
             f_drag: gidaspow,
-            cd: None,
         },
         DragModel {
             info: info("gidaspow-blend", "L. Huilin & D. Gidaspow (2003), Chem. Eng. Sci. 58:3777: psi = arctan(262.5 (phi - 0.2))/pi + 1/2 blend of Wen-Yu and Ergun", Range::re_phi((0.0, 1.0e4), (0.0, 0.65)), BETA),
             f_drag: gidaspow_blend,
-            cd: None,
         },
         DragModel {
             info: info("di-felice", "R. Di Felice (1994), Int. J. Multiphase Flow 20:153: F = (C_d Re_s/24) eps^-chi, chi = 3.7 - 0.65 exp[-(1.5 - log10 Re_s)^2/2], Dallavalle C_d = (0.63 + 4.8/sqrt(Re_s))^2 (the shared reference notes say Schiller-Naumann; the paper uses Dallavalle)", Range::re_phi((1.0e-2, 1.0e4), (0.0, 0.6)), DRAG_ONLY),
             f_drag: di_felice,
-            cd: None,
         },
         DragModel {
             info: info("syamlal-obrien", "M. Syamlal & T. J. O'Brien (1988), AIChE Symp. Ser. 85:22; terminal-velocity-ratio form with Dalla Valle C_d, A = eps^4.14, B = 0.8 eps^1.28 (eps <= 0.85) or eps^2.65, as in MFiX", Range::re_phi((0.0, 1.0e4), (0.0, 0.65)), BETA),
             f_drag: syamlal_obrien,
-            cd: None,
         },
         DragModel {
             info: info("hill-koch-ladd", "R. J. Hill, D. L. Koch & A. J. C. Ladd (2001), J. Fluid Mech. 448:213 & 243, blended by S. Benyahia, M. Syamlal & T. J. O'Brien (2006), Powder Technol. 162:166 (as in MFiX); Re on the radius", Range::re_phi((0.0, 1.0e3), (0.0, 0.64)), "native: total force F_HKL at Re_a = Re_s/2 (radius, superficial); reported f_drag = eps F_HKL"),
             f_drag: |re, phi| (1.0 - phi) * hill_koch_ladd_total(re, phi),
-            cd: None,
         },
         DragModel {
             info: info("beetstra", "R. Beetstra, M. A. van der Hoef & J. A. M. Kuipers (2007), AIChE J. 53:489 (monodisperse); fitted to lattice-Boltzmann random arrays", Range::re_phi((0.0, 1.0e3), (0.1, 0.6)), DRAG_ONLY),
             f_drag: beetstra,
-            cd: None,
         },
         DragModel {
             info: info("tenneti", "S. Tenneti, R. Garg & S. Subramaniam (2011), Int. J. Multiphase Flow 37:1072; fitted to PUReIBM random arrays", Range::re_phi((0.01, 300.0), (0.1, 0.5)), TOTAL),
             f_drag: |re, phi| (1.0 - phi) * tenneti_total(re, phi),
-            cd: None,
         },
         DragModel {
             info: info("tang", "Y. Tang, E. A. J. F. Peters, J. A. M. Kuipers, S. H. L. Kriebitzsch & M. A. van der Hoef (2015), AIChE J. 61:688; random arrays", Range::re_phi((50.0, 1.0e3), (0.1, 0.6)), DRAG_ONLY),
             f_drag: tang,
-            cd: None,
         },
         DragModel {
             info: info("rong", "L. W. Rong, K. J. Dong & A. B. Yu (2013), Chem. Eng. Sci. 99:44; xi = 2.65(1 + eps) - (5.3 - 3.5 eps) eps^2 exp[-(1.5 - log10 Re_s)^2/2]", Range::re_phi((1.0, 1.0e3), (0.1, 0.6)), DRAG_ONLY),
             f_drag: rong,
-            cd: None,
         },
     ]
 }

@@ -108,10 +108,8 @@ pub struct ModelInfo {
 #[derive(Clone, Copy)]
 pub struct DragModel {
     pub info: ModelInfo,
-    /// Drag-only F = F_d / (3πμ d U_s).
+    /// Drag-only F = F_d / (3πμ d U_s). For single-particle laws C_d = 24 F / Re.
     f_drag: fn(re_s: f64, phi: f64) -> f64,
-    /// Single-particle C_d (single-particle laws only).
-    cd: Option<fn(re: f64) -> f64>,
 }
 
 /// A drag evaluation in every convention.
@@ -145,7 +143,8 @@ impl DragModel {
             model: self.info.name,
             re: re_s,
             phi,
-            cd: self.cd.filter(|_| re_s > 0.0).map(|cd| cd(re_s)),
+            cd: (self.info.kind == Kind::SingleParticleDrag && re_s > 0.0)
+                .then(|| crate::convention::cd_from_drag(f_drag, re_s)),
             f_drag,
             f_total: crate::convention::total_from_drag(f_drag, phi),
             in_range: self.info.range.contains(re_s, phi_opt, None, None),

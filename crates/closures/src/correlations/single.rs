@@ -14,16 +14,9 @@ fn info(name: &'static str, citation: &'static str, range: Range) -> ModelInfo {
     }
 }
 
-/// Schiller & Naumann (1933): C_d = 24/Re (1 + 0.15 Re^0.687) for Re ≤ 1000, 0.44 above.
-pub fn schiller_naumann_cd(re: f64) -> f64 {
-    if re <= 1000.0 {
-        24.0 / re * (1.0 + 0.15 * re.powf(0.687))
-    } else {
-        0.44
-    }
-}
-
-fn schiller_naumann_f(re: f64) -> f64 {
+/// Schiller & Naumann (1933): C_d = 24/Re (1 + 0.15 Re^0.687) for Re ≤ 1000, 0.44 above,
+/// as F = C_d Re / 24 (→ 1 as Re → 0).
+pub fn schiller_naumann_f(re: f64) -> f64 {
     if re <= 1000.0 {
         1.0 + 0.15 * re.powf(0.687)
     } else {
@@ -72,34 +65,14 @@ fn morsi_alexander_f(re: f64) -> f64 {
 }
 
 pub fn models() -> Vec<DragModel> {
-    fn cd_stokes(re: f64) -> f64 {
-        24.0 / re
-    }
-    fn cd_oseen(re: f64) -> f64 {
-        24.0 / re * (1.0 + 3.0 * re / 16.0)
-    }
-    fn cd_cgw(re: f64) -> f64 {
-        24.0 * clift_grace_weber_f(re) / re
-    }
-    fn cd_cg(re: f64) -> f64 {
-        24.0 * clift_gauvin_f(re) / re
-    }
-    fn cd_hl(re: f64) -> f64 {
-        24.0 * haider_levenspiel_f(re) / re
-    }
-    fn cd_ma(re: f64) -> f64 {
-        24.0 * morsi_alexander_f(re) / re
-    }
     vec![
         DragModel {
             info: info("stokes", "G. G. Stokes (1851), Trans. Camb. Phil. Soc. 9:8; C_d = 24/Re", Range::re(0.0, 0.1)),
             f_drag: |_, _| 1.0,
-            cd: Some(cd_stokes),
         },
         DragModel {
             info: info("oseen", "C. W. Oseen (1910); C_d = (24/Re)(1 + 3Re/16)", Range::re(0.0, 1.0)),
             f_drag: |re, _| 1.0 + 3.0 * re / 16.0,
-            cd: Some(cd_oseen),
         },
         DragModel {
             info: info(
@@ -108,7 +81,6 @@ pub fn models() -> Vec<DragModel> {
                 Range::re(0.0, 2.0e5),
             ),
             f_drag: |re, _| schiller_naumann_f(re),
-            cd: Some(schiller_naumann_cd),
         },
         DragModel {
             info: info(
@@ -117,7 +89,6 @@ pub fn models() -> Vec<DragModel> {
                 Range::re(0.0, 1500.0),
             ),
             f_drag: |re, _| clift_grace_weber_f(re),
-            cd: Some(cd_cgw),
         },
         DragModel {
             info: info(
@@ -126,7 +97,6 @@ pub fn models() -> Vec<DragModel> {
                 Range::re(0.0, 3.0e5),
             ),
             f_drag: |re, _| clift_gauvin_f(re),
-            cd: Some(cd_cg),
         },
         DragModel {
             info: info(
@@ -135,7 +105,6 @@ pub fn models() -> Vec<DragModel> {
                 Range::re(0.0, 2.6e5),
             ),
             f_drag: |re, _| haider_levenspiel_f(re),
-            cd: Some(cd_hl),
         },
         DragModel {
             info: info(
@@ -144,7 +113,6 @@ pub fn models() -> Vec<DragModel> {
                 Range::re(0.0, 1000.0),
             ),
             f_drag: |re, _| morsi_alexander_f(re),
-            cd: Some(cd_ma),
         },
     ]
 }
