@@ -24,7 +24,9 @@ fn measure(label: &str, n: usize, bodies: Vec<Body>) {
         let ib = ImmersedBoundaries::new(&grid, bodies.clone(), ForcingParams::default()).unwrap();
         ib.markers().iter().map(|m| m.offsets.len()).sum()
     };
-    fluid.set_immersed(ImmersedBoundaries::new(&grid, bodies, ForcingParams::default()).unwrap());
+    fluid
+        .set_immersed(ImmersedBoundaries::new(&grid, bodies, ForcingParams::default()).unwrap())
+        .unwrap();
     fluid.set_velocity(|a, _| if a == Axis::X { 1.0 } else { 0.0 });
     for _ in 0..3 {
         fluid.step().unwrap();

@@ -88,7 +88,8 @@ fn close_pairs_periodic_straddling_and_overlap() {
                 motion: Motion::Fixed,
             })
             .collect();
-        f.set_immersed(ImmersedBoundaries::new(&grid, bodies, ForcingParams::default()).unwrap());
+        f.set_immersed(ImmersedBoundaries::new(&grid, bodies, ForcingParams::default()).unwrap())
+            .unwrap();
         for _ in 0..300 {
             f.step().unwrap();
         }

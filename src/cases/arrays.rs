@@ -213,7 +213,7 @@ pub fn periodic_array(
         &grid,
         bodies,
         ForcingParams::default(),
-    )?);
+    )?)?;
     fluid.set_velocity(|a, _| if a == Axis::X { u_s } else { 0.0 });
     let scale = if two_d {
         mu * u_s * h
@@ -390,7 +390,7 @@ pub fn rotating_sphere(
         &grid,
         vec![body],
         ForcingParams::default(),
-    )?);
+    )?)?;
     let stokes = 8.0 * PI * mu * (0.5 * diameter).powi(3) * omega;
     let mut previous = f64::INFINITY;
     loop {

@@ -6,7 +6,7 @@ use crate::contact::ContactModel;
 use crate::error::Result;
 use crate::heat::ConductionModel;
 use crate::material::Material;
-use crate::system::{DemParams, DemSystem};
+use crate::system::{point_velocity, DemParams, DemSystem};
 use crate::wall::Wall;
 use serde::Serialize;
 
@@ -50,32 +50,29 @@ pub struct ImpactResult {
 fn contact_velocity(sys: &DemSystem, wall: bool) -> (f64, [f64; 3]) {
     let p = &sys.particles;
     let (n, vr) = if wall {
-        let n = [0.0, 0.0, 1.0];
-        let w = p.angular_velocity[0];
-        let r = p.radius[0];
-        // contact point at −R n: v + ω × (−R n)
-        let vc = [
-            p.velocity[0][0] - r * (w[1] * n[2] - w[2] * n[1]),
-            p.velocity[0][1] - r * (w[2] * n[0] - w[0] * n[2]),
-            p.velocity[0][2] - r * (w[0] * n[1] - w[1] * n[0]),
-        ];
-        (n, vc)
+        // Contact point at −R n on the floor's normal n = +z.
+        (
+            [0.0, 0.0, 1.0],
+            point_velocity(
+                p.velocity[0],
+                p.angular_velocity[0],
+                [0.0, 0.0, -p.radius[0]],
+            ),
+        )
     } else {
-        let d: Vec<f64> = (0..3)
-            .map(|k| p.position[0][k] - p.position[1][k])
-            .collect();
+        let d = [0, 1, 2].map(|k| p.position[0][k] - p.position[1][k]);
         let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let n = [d[0] / l, d[1] / l, d[2] / l];
-        let c = |i: usize, s: f64| {
-            let w = p.angular_velocity[i];
-            let r = s * p.radius[i];
-            [
-                p.velocity[i][0] + r * (w[1] * n[2] - w[2] * n[1]),
-                p.velocity[i][1] + r * (w[2] * n[0] - w[0] * n[2]),
-                p.velocity[i][2] + r * (w[0] * n[1] - w[1] * n[0]),
-            ]
-        };
-        let (a, b) = (c(0, -1.0), c(1, 1.0));
+        let n = d.map(|v| v / l);
+        let a = point_velocity(
+            p.velocity[0],
+            p.angular_velocity[0],
+            n.map(|v| -p.radius[0] * v),
+        );
+        let b = point_velocity(
+            p.velocity[1],
+            p.angular_velocity[1],
+            n.map(|v| p.radius[1] * v),
+        );
         (n, [a[0] - b[0], a[1] - b[1], a[2] - b[2]])
     };
     let vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];

@@ -154,6 +154,12 @@ fn norm(a: [f64; 3]) -> f64 {
     dot(a, a).sqrt()
 }
 
+/// Velocity (m/s) of the material point at `arm` (m) from a body's centre: v + ω × arm.
+#[inline(always)]
+pub fn point_velocity(velocity: [f64; 3], angular_velocity: [f64; 3], arm: [f64; 3]) -> [f64; 3] {
+    axpy(1.0, cross(angular_velocity, arm), velocity)
+}
+
 /// The force, torque and heat on one side of a contact.
 struct ContactOutput {
     force: [f64; 3],
@@ -789,16 +795,12 @@ impl ForceContext<'_> {
     ) -> ContactOutput {
         let law = self.params.contact.law();
         // Contact-point velocities: mine at −R_i n, the other's at +R_j n (a wall: its own).
-        let vc_me = axpy(
-            1.0,
-            cross(me.angular_velocity, scale(-me.radius, n)),
-            me.velocity,
-        );
+        let vc_me = point_velocity(me.velocity, me.angular_velocity, scale(-me.radius, n));
         let vc_other = if other.radius.is_finite() {
-            axpy(
-                1.0,
-                cross(other.angular_velocity, scale(other.radius, n)),
+            point_velocity(
                 other.velocity,
+                other.angular_velocity,
+                scale(other.radius, n),
             )
         } else {
             other.velocity

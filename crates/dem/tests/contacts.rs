@@ -270,9 +270,11 @@ fn collision_transfers_the_sun_chen_heat() {
         let m = 2000.0 * 4.0 / 3.0 * std::f64::consts::PI * 8e-9;
         let tc = hertz::contact_time(pair.e_star, 1e-3, m / 2.0, 1.0);
         let a = hertz::max_contact_radius(pair.e_star, 1e-3, m / 2.0, 1.0);
-        let cp = match c_prime {
-            None => heat::SUN_CHEN_C_PRIME,
-            Some(()) => heat::zhou_yu_horio_c_prime(&imp.material, &imp.material, tc, a),
+        let cp = match model {
+            ConductionModel::ZhouYuHorio => {
+                heat::zhou_yu_horio_c_prime(&imp.material, &imp.material, tc, a)
+            }
+            _ => heat::SUN_CHEN_C_PRIME,
         };
         let expected = heat::impact_heat_per_kelvin(cp, a, tc, &imp.material, &imp.material) * 50.0;
         // ΔT falls slightly during the contact; the transferred heat stays within 1e-3.

@@ -95,20 +95,6 @@ impl Field {
         ((i + g) + (j + g) * self.stride[1] as isize) as usize
     }
 
-    /// Copy the interior block `[0, m0) × [0, m1) × [0, m2)` into a dense array (x fastest).
-    pub fn copy_block_to(&self, m: [usize; 3], dense: &mut [f64]) {
-        assert_eq!(dense.len(), m[0] * m[1] * m[2]);
-        dense
-            .par_chunks_mut(m[0] * m[1])
-            .enumerate()
-            .for_each(|(k, plane)| {
-                for j in 0..m[1] {
-                    let src = self.idx(0, j as isize, k as isize);
-                    plane[j * m[0]..(j + 1) * m[0]].copy_from_slice(&self.data[src..src + m[0]]);
-                }
-            });
-    }
-
     /// Copy a dense array of the whole interior (x fastest) into the field; ghosts untouched.
     pub fn copy_interior_from(&mut self, dense: &[f64]) {
         let [nx, ny, _] = self.n;

@@ -244,6 +244,8 @@ pub struct Fluid {
     mean_flow: MeanFlowState,
     /// Net outward volume flux through the inflow faces (m³/s, negative for inflow).
     inflow_flux: f64,
+    /// Faces with a convective outflow (fixed at construction).
+    outflow_faces: Vec<(Axis, Side)>,
     boundary_speed: f64,
     components: usize,
     time: f64,
@@ -293,6 +295,7 @@ impl Fluid {
             helmholtz,
         };
         let inflow_flux = inflow_flux(&grid, &bcs);
+        let outflow_faces = bcs.outflow_faces().collect();
         let boundary_speed = bcs.boundary_speed(&grid);
         let components = if grid.is_two_dimensional() { 2 } else { 3 };
         let mut fluid = Fluid {
@@ -305,6 +308,7 @@ impl Fluid {
             pressure_solver,
             mean_flow: MeanFlowState::default(),
             inflow_flux,
+            outflow_faces,
             boundary_speed,
             components,
             time: 0.0,
@@ -340,8 +344,18 @@ impl Fluid {
         self.steps
     }
     /// Add immersed bodies (direct forcing inside every stage, before the projection).
-    pub fn set_immersed(&mut self, immersed: ImmersedBoundaries) {
+    /// The box must be periodic on every axis: the kernel treatment near walls is not
+    /// implemented yet, and the bodies' stencils wrap on every axis.
+    pub fn set_immersed(&mut self, immersed: ImmersedBoundaries) -> Result<()> {
+        if let Some(axis) = Axis::ALL.into_iter().find(|&a| !self.bcs.is_periodic(a)) {
+            return Err(Error::BoundaryCondition {
+                axis,
+                side: Side::Low,
+                reason: "immersed bodies need a periodic box for now (near-wall kernels are not implemented)".into(),
+            });
+        }
         self.immersed = Some(immersed);
+        Ok(())
     }
     pub fn immersed(&self) -> Option<&ImmersedBoundaries> {
         self.immersed.as_ref()
@@ -487,14 +501,13 @@ impl Fluid {
     /// face), then a uniform correction of the outflow faces so that the net boundary
     /// flux vanishes: the all-Neumann pressure problem is then solvable exactly.
     fn advance_outflow(&mut self, stage_dt: f64) {
-        let outflow: Vec<(Axis, Side)> = self.bcs.outflow_faces().collect();
-        if outflow.is_empty() {
+        if self.outflow_faces.is_empty() {
             return;
         }
         let h = self.grid.h;
         let mut net_flux = self.inflow_flux;
         let mut area = 0.0;
-        for &(axis, side) in &outflow {
+        for &(axis, side) in &self.outflow_faces {
             let c = axis.index();
             let (now, star) = (&self.velocity[c], &mut self.work.velocity_star[c]);
             let (boundary, inner, sign) = outflow_indices(&self.grid, axis, side);
@@ -523,7 +536,7 @@ impl Fluid {
             }
         }
         let correction = -net_flux / area;
-        for &(axis, side) in &outflow {
+        for &(axis, side) in &self.outflow_faces {
             let c = axis.index();
             let star = &mut self.work.velocity_star[c];
             let (boundary, _, sign) = outflow_indices(&self.grid, axis, side);
@@ -561,12 +574,10 @@ impl Fluid {
     }
 
     fn force_immersed_bodies(&mut self, stage_dt: f64, weight: f64) -> Result<()> {
-        let periodic = Axis::ALL.map(|a| self.bcs.is_periodic(a));
         let ib = self.immersed.as_mut().expect("checked by the caller");
         ib.force_stage(
             &mut self.work.velocity_star,
             self.components,
-            periodic,
             stage_dt,
             weight,
             self.params.density,

@@ -90,16 +90,8 @@ pub struct ImmersedBoundaries {
     stencils: Vec<[Stencils; 3]>,
     /// Largest |U_body − U| at the markers before the last forcing pass (m/s).
     pub max_slip: f64,
-    /// The periodicity the stencils were built for.
-    periodic: [bool; 3],
     /// h³ (m³).
     cell_volume: f64,
-}
-
-/// Stencils wrap on every axis here; bounded axes need the (not yet implemented)
-/// near-wall kernel treatment and are checked against the ghost layers when forcing.
-fn periodic_for_stencils(_grid: &Grid) -> [bool; 3] {
-    [true; 3]
 }
 
 impl ImmersedBoundaries {
@@ -173,7 +165,8 @@ impl ImmersedBoundaries {
             .iter()
             .map(|m| vec![[0.0; 3]; m.offsets.len()])
             .collect();
-        let periodic = periodic_for_stencils(grid);
+        // Bodies live in periodic boxes (checked by `Fluid::set_immersed`): stencils wrap.
+        let periodic = [true; 3];
         let probe = Field::zeros(grid);
         let mut stencils = Vec::with_capacity(n);
         for (b, body) in bodies.iter().enumerate() {
@@ -211,7 +204,6 @@ impl ImmersedBoundaries {
             scratch,
             stencils,
             max_slip: 0.0,
-            periodic,
             cell_volume: grid.h.powi(3),
         })
     }
@@ -236,21 +228,17 @@ impl ImmersedBoundaries {
         &mut self,
         star: &mut [Field; 3],
         components: usize,
-        periodic: [bool; 3],
         stage_dt: f64,
         weight: f64,
         density: f64,
     ) -> Result<()> {
         use rayon::prelude::*;
-        if periodic != self.periodic {
-            return Err(invalid("boundary conditions", format!("{periodic:?}"), "periodic on every axis for immersed bodies (near-wall kernels are not implemented yet)"));
-        }
         let mut slip: f64 = 0.0;
         for pass in 0..=self.params.corrections {
             for (b, body) in self.bodies.iter().enumerate() {
                 let set = &self.markers[b];
                 let stencils = &self.stencils[b];
-                let fields: Vec<&[f64]> = star.iter().map(|f| f.data()).collect();
+                let fields = [star[0].data(), star[1].data(), star[2].data()];
                 let pass_slip = self.scratch[b]
                     .par_iter_mut()
                     .zip(set.offsets.par_iter())
