@@ -18,6 +18,90 @@ struct Cli {
     command: Command,
 }
 
+/// Options shared by `sphere` and `cylinder`. Lengths in diameters, times in D/U.
+#[derive(clap::Args)]
+struct IsolatedArgs {
+    /// Re = U d / ν.
+    #[arg(long)]
+    re: f64,
+    /// Cells per diameter.
+    #[arg(long, default_value_t = 16.0)]
+    d_over_dx: f64,
+    /// Domain extents in diameters, LX,LY[,LZ] (default sphere 15,10,10; cylinder 60,40).
+    #[arg(long, value_delimiter = ',')]
+    domain: Option<Vec<f64>>,
+    /// Inflow face to body centre, in diameters (default sphere 5, cylinder 20).
+    #[arg(long)]
+    upstream: Option<f64>,
+    #[arg(long, value_enum, default_value_t = LateralArg::FreeSlip)]
+    lateral: LateralArg,
+    #[arg(long, value_enum, default_value_t = DiffusionArg::Explicit)]
+    diffusion: DiffusionArg,
+    /// Longest simulated time (D/U) before the run is declared unsteady.
+    #[arg(long)]
+    max_time: Option<f64>,
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum LateralArg {
+    FreeSlip,
+    Periodic,
+}
+
+impl IsolatedArgs {
+    fn setup(&self, body: ibm::isolated::BodyKind) -> Result<ibm::isolated::IsolatedSetup, String> {
+        use ibm::isolated::{BodyKind, DiffusionChoice, IsolatedSetup, Lateral};
+        let mut s = IsolatedSetup::new(body, self.re, self.d_over_dx);
+        if let Some(d) = &self.domain {
+            let wanted = if body == BodyKind::Sphere { 3 } else { 2 };
+            if d.len() != wanted {
+                return Err(format!("--domain {d:?}: give {wanted} extents in diameters (LX,LY{})", if wanted == 3 { ",LZ" } else { "" }));
+            }
+            s.domain[..wanted].copy_from_slice(d);
+            s.upstream = s.upstream.min(d[0] / 3.0);
+        }
+        if let Some(u) = self.upstream {
+            s.upstream = u;
+        }
+        if let Some(t) = self.max_time {
+            s.max_time = t;
+            s.min_time = s.min_time.min(0.5 * t);
+        }
+        s.lateral = match self.lateral {
+            LateralArg::FreeSlip => Lateral::FreeSlip,
+            LateralArg::Periodic => Lateral::Periodic,
+        };
+        s.diffusion = match self.diffusion {
+            DiffusionArg::Explicit => DiffusionChoice::Explicit,
+            DiffusionArg::CrankNicolson => DiffusionChoice::CrankNicolson,
+        };
+        Ok(s)
+    }
+}
+
+/// Run an isolated body, reporting progress every 5 D/U on stderr.
+fn run_isolated(args: &IsolatedArgs, body: ibm::isolated::BodyKind) -> Result<(), Box<dyn std::error::Error>> {
+    let mut run = ibm::isolated::IsolatedBody::new(args.setup(body)?)?;
+    let mut next = 5.0;
+    let r = run.run(|t, cd| {
+        if t >= next {
+            eprintln!("t = {t:.1} D/U, C_d = {cd:.5}");
+            next += 5.0;
+        }
+    })?;
+    emit(args.json, &r, |r| {
+        format!(
+            "{:?} Re = {}, D/h = {}, domain {:?} D (blockage {:.2} %): C_d = {:.4} ± {:.4}, C_l = {:.4}, St = {}, wake {:.3} D, {} ({} steps, t = {:.1} D/U, {} cells, {:.1} s)",
+            r.body, r.re, r.d_over_dx, r.domain, 100.0 * r.blockage, r.cd, r.cd_ci95, r.cl,
+            r.st.map_or("-".into(), |s| format!("{s:.4}")), r.wake_length,
+            if r.steady { "steady" } else { "unsteady" }, r.steps, r.time, r.cells, r.wall_s
+        )
+    });
+    Ok(())
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// 2-D Taylor–Green vortex: L2 velocity error at t = 1 and the observed spatial order.
@@ -83,6 +167,11 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// An isolated sphere in a uniform stream (inflow, convective outflow, free-slip sides):
+    /// C_d, lift, wake length, Strouhal number.
+    Sphere(IsolatedArgs),
+    /// A 2-D circular cylinder in a uniform stream, per unit length (`--domain LX,LY`).
+    Cylinder(IsolatedArgs),
     /// Literature closure laws: list, evaluate drag, Nusselt, lift and torque.
     Closure {
         #[command(subcommand)]
@@ -370,6 +459,8 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             });
         }
         Command::Closure { command } => run_closure(command)?,
+        Command::Sphere(args) => run_isolated(&args, ibm::isolated::BodyKind::Sphere)?,
+        Command::Cylinder(args) => run_isolated(&args, ibm::isolated::BodyKind::Cylinder)?,
         Command::Dem { command } => run_dem(command)?,
         Command::Array {
             lattice,

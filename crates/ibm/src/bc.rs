@@ -379,8 +379,9 @@ pub fn face_points(grid: &Grid, axis: Axis, side: Side) -> impl Iterator<Item = 
     })
 }
 
-/// Fields smaller than this (values) fill their ghosts on the calling thread.
-const PARALLEL_FILL_MIN_LEN: usize = 1 << 17;
+/// Slabs with fewer values than this are filled on the calling thread: a rayon round
+/// trip costs more than the copy (in 2-D every slab is small).
+const PARALLEL_FILL_MIN_LEN: usize = 1 << 14;
 
 /// Visit every element of the slab at index `dst` along `axis` (over the full ghosted
 /// extent of the other two axes) together with the element at index `src` on the same
@@ -420,7 +421,8 @@ fn for_slab_pair(
     if a < 2 {
         let plane_len = s[2] as usize;
         // Small fields: a rayon round trip costs more than the copy.
-        if field_len > PARALLEL_FILL_MIN_LEN {
+        let slab_len = field_len / (n[a] + 2 * g) as usize;
+        if slab_len > PARALLEL_FILL_MIN_LEN {
             field
                 .data_mut()
                 .par_chunks_mut(plane_len)
@@ -452,6 +454,18 @@ fn for_slab_pair(
 fn fill_periodic(field: &mut Field, axis: Axis) {
     let n = field.n()[axis.index()] as isize;
     let g = field.ghost() as isize;
+    if axis == Axis::Z {
+        // Slabs normal to z are whole contiguous planes: copy them as blocks.
+        let plane = field.stride()[2];
+        let data = field.data_mut();
+        for m in 1..=g {
+            for (dst, src) in [(-m, (n - m).rem_euclid(n)), (n - 1 + m, (m - 1).rem_euclid(n))] {
+                let (dst, src) = ((dst + g) as usize * plane, (src + g) as usize * plane);
+                data.copy_within(src..src + plane, dst);
+            }
+        }
+        return;
+    }
     for m in 1..=g {
         for_slab_pair(field, axis, -m, (n - m).rem_euclid(n), |d, o, src, _| {
             d[o] = d[src]

@@ -344,16 +344,10 @@ impl Fluid {
         self.steps
     }
     /// Add immersed bodies (direct forcing inside every stage, before the projection).
-    /// The box must be periodic on every axis: the kernel treatment near walls is not
-    /// implemented yet, and the bodies' stencils wrap on every axis.
-    pub fn set_immersed(&mut self, immersed: ImmersedBoundaries) -> Result<()> {
-        if let Some(axis) = Axis::ALL.into_iter().find(|&a| !self.bcs.is_periodic(a)) {
-            return Err(Error::BoundaryCondition {
-                axis,
-                side: Side::Low,
-                reason: "immersed bodies need a periodic box for now (near-wall kernels are not implemented)".into(),
-            });
-        }
+    /// Their kernel stencils wrap on periodic axes and must stay clear of every other
+    /// boundary (see `ImmersedBoundaries::attach`).
+    pub fn set_immersed(&mut self, mut immersed: ImmersedBoundaries) -> Result<()> {
+        immersed.attach(&self.grid, Axis::ALL.map(|a| self.bcs.is_periodic(a)))?;
         self.immersed = Some(immersed);
         Ok(())
     }
@@ -384,6 +378,15 @@ impl Fluid {
         }
         if self.components == 2 {
             self.velocity[2].fill(0.0);
+        }
+        self.fill_ghosts();
+    }
+
+    /// Copy the velocity from fields on the same grid (e.g. a converged run used as an
+    /// initial condition), then apply the boundary conditions.
+    pub fn set_velocity_fields(&mut self, velocity: &[Field; 3]) {
+        for c in 0..3 {
+            self.velocity[c].data_mut().copy_from_slice(velocity[c].data());
         }
         self.fill_ghosts();
     }

@@ -15,6 +15,7 @@ pub mod fluid;
 pub mod forcing;
 pub mod grid;
 pub mod immersed;
+pub mod isolated;
 pub mod ops;
 pub mod poisson;
 

@@ -165,36 +165,6 @@ impl ImmersedBoundaries {
             .iter()
             .map(|m| vec![[0.0; 3]; m.offsets.len()])
             .collect();
-        // Bodies live in periodic boxes (checked by `Fluid::set_immersed`): stencils wrap.
-        let periodic = [true; 3];
-        let probe = Field::zeros(grid);
-        let mut stencils = Vec::with_capacity(n);
-        for (b, body) in bodies.iter().enumerate() {
-            stencils.push(Axis::ALL.map(|c| {
-                let mut st = Stencils::default();
-                for o in &markers[b].offsets {
-                    let x = [
-                        body.centre[0] + o[0],
-                        body.centre[1] + o[1],
-                        body.centre[2] + o[2],
-                    ];
-                    let before = st.offsets.len();
-                    for_each_node(
-                        grid,
-                        params.kernel,
-                        Location::Face(c),
-                        x,
-                        periodic,
-                        |i, j, k, w| {
-                            st.offsets.push(probe.idx(i, j, k));
-                            st.weights.push(w);
-                        },
-                    );
-                    st.nodes = st.offsets.len() - before;
-                }
-                st
-            }));
-        }
         Ok(ImmersedBoundaries {
             params,
             bodies,
@@ -202,10 +172,66 @@ impl ImmersedBoundaries {
             accumulating: vec![BodyLoads::default(); n],
             loads: vec![BodyLoads::default(); n],
             scratch,
-            stencils,
+            stencils: Vec::new(),
             max_slip: 0.0,
             cell_volume: grid.h.powi(3),
         })
+    }
+
+    /// Build the cached stencils for `grid` with the given periodic axes (called by
+    /// `Fluid::set_immersed`). On a periodic axis the stencils wrap; on any other axis
+    /// every stencil node must be an unknown of the interior — the kernel may not reach a
+    /// wall, inflow or outflow face or the ghost layers, because a near-wall treatment
+    /// that keeps the kernel's moments is not implemented. A body too close to such a
+    /// boundary is refused with the distance it needs.
+    pub(crate) fn attach(&mut self, grid: &Grid, periodic: [bool; 3]) -> Result<()> {
+        let kernel = self.params.kernel;
+        let probe = Field::zeros(grid);
+        let mut stencils = Vec::with_capacity(self.bodies.len());
+        for (b, body) in self.bodies.iter().enumerate() {
+            let mut per_component: [Stencils; 3] = Default::default();
+            for c in Axis::ALL {
+                let st = &mut per_component[c.index()];
+                for o in &self.markers[b].offsets {
+                    let x = [
+                        body.centre[0] + o[0],
+                        body.centre[1] + o[1],
+                        body.centre[2] + o[2],
+                    ];
+                    let before = st.offsets.len();
+                    let mut inside = true;
+                    for_each_node(grid, kernel, Location::Face(c), x, periodic, |i, j, k, w| {
+                        let index = [i, j, k];
+                        for a in 0..3 {
+                            // Faces normal to a bounded axis: index n − 1 is the boundary face.
+                            let last = grid.n[a] as isize - if c.index() == a { 2 } else { 1 };
+                            if !periodic[a] && grid.n[a] > 1 && !(0..=last).contains(&index[a]) {
+                                inside = false;
+                            }
+                        }
+                        st.offsets.push(probe.idx(i, j, k));
+                        st.weights.push(w);
+                    });
+                    if !inside || st.offsets.len() == before {
+                        let clearance = body.shape.radius() + (kernel.width() as f64 / 2.0 + 1.0) * grid.h;
+                        return Err(invalid(
+                            "body centre",
+                            format!("{:?} (body {b})", body.centre),
+                            format!(
+                                "at least R + {:.1}h = {clearance:.4e} m from every non-periodic boundary \
+                                 (the {kernel:?} kernel may not reach a boundary face; near-wall kernels \
+                                 are not implemented)",
+                                kernel.width() as f64 / 2.0 + 1.0
+                            ),
+                        ));
+                    }
+                    st.nodes = st.offsets.len() - before;
+                }
+            }
+            stencils.push(per_component);
+        }
+        self.stencils = stencils;
+        Ok(())
     }
 
     pub fn bodies(&self) -> &[Body] {

@@ -1,0 +1,434 @@
+//! An isolated sphere (3-D) or circular cylinder (2-D, nz = 1) in a uniform stream: the
+//! set-up behind the single-particle drag curve.
+//!
+//! Units are scaled so that the diameter D = 1 m, the free-stream speed U = 1 m/s and
+//! ρ = 1 kg/m³; then μ = 1/Re and times are in D/U. Uniform inflow at x = 0, convective
+//! outflow at x = L_x, free-slip (default) or periodic lateral faces. The body's centre
+//! sits `upstream` diameters behind the inflow, on the lateral mid-planes shifted by a
+//! fraction of a cell so that the grid's symmetry planes do not pin the wake.
+//!
+//! Steady-state criterion: after `min_time`, the run stops when C_d and every lift
+//! component changed by less than `steady_tolerance · C_d` over the last D/U. A run that
+//! reaches `max_time` without meeting it is unsteady: means, their 95 % confidence
+//! intervals (batch means, one batch per lift period) and the Strouhal number come from
+//! the second half of the record.
+
+use crate::bc::{BoundaryConditions, InflowProfile, VelocityBc};
+use crate::body::{Body, Motion, Shape};
+use crate::diagnostics;
+use crate::error::{invalid, Result};
+use crate::field::Field;
+use crate::fluid::{Diffusion, Fluid, FluidParams, TimeStepControl};
+use crate::grid::{Axis, Grid, Location, Side};
+use crate::immersed::{self, ForcingParams, ImmersedBoundaries};
+use serde::Serialize;
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// Which body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum BodyKind {
+    Sphere,
+    /// 2-D circular cylinder, per unit length.
+    Cylinder,
+}
+
+/// Condition on the four lateral faces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Lateral {
+    FreeSlip,
+    Periodic,
+}
+
+/// Everything that defines an isolated-body run. Lengths in diameters, times in D/U.
+#[derive(Clone, Debug, Serialize)]
+pub struct IsolatedSetup {
+    pub body: BodyKind,
+    /// Re = U D / ν (> 0).
+    pub re: f64,
+    /// Cells per diameter.
+    pub d_over_dx: f64,
+    /// Domain [L_x, L_y, L_z] (L_z ignored for the cylinder).
+    pub domain: [f64; 3],
+    /// Distance from the inflow face to the body centre.
+    pub upstream: f64,
+    pub lateral: Lateral,
+    pub diffusion: DiffusionChoice,
+    /// CFL number of the adaptive step.
+    pub cfl: f64,
+    pub min_time: f64,
+    pub max_time: f64,
+    /// Relative change of the coefficients per D/U below which the flow is steady.
+    pub steady_tolerance: f64,
+}
+
+/// Diffusion scheme (serialisable mirror of [`Diffusion`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DiffusionChoice {
+    Explicit,
+    CrankNicolson,
+}
+
+impl IsolatedSetup {
+    /// The default domain: sphere 15 × 10 × 10 D (5 D upstream), cylinder 60 × 40 D
+    /// (20 D upstream); see the README for the blockage study behind these sizes.
+    pub fn new(body: BodyKind, re: f64, d_over_dx: f64) -> Self {
+        let (domain, upstream, max_time) = match body {
+            BodyKind::Sphere => ([15.0, 10.0, 10.0], 5.0, 150.0),
+            BodyKind::Cylinder => ([60.0, 40.0, 0.0], 20.0, 300.0),
+        };
+        IsolatedSetup {
+            body,
+            re,
+            d_over_dx,
+            domain,
+            upstream,
+            lateral: Lateral::FreeSlip,
+            diffusion: DiffusionChoice::Explicit,
+            cfl: 0.5,
+            min_time: 10.0,
+            max_time,
+            steady_tolerance: 1e-4,
+        }
+    }
+
+    /// Frontal area over the cross-section of the domain (D²π/4 / (L_y L_z) or D / L_y).
+    pub fn blockage(&self) -> f64 {
+        match self.body {
+            BodyKind::Sphere => PI / 4.0 / (self.domain[1] * self.domain[2]),
+            BodyKind::Cylinder => 1.0 / self.domain[1],
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        if !(self.re > 0.0 && self.re.is_finite()) {
+            return Err(invalid("re", self.re, "Re > 0, finite"));
+        }
+        if !(self.d_over_dx >= 4.0 && self.d_over_dx.is_finite()) {
+            return Err(invalid("d_over_dx", self.d_over_dx, ">= 4 cells per diameter"));
+        }
+        let lateral_axes = if self.body == BodyKind::Sphere { 2 } else { 1 };
+        for a in 0..=lateral_axes {
+            if !(self.domain[a] >= 3.0 && self.domain[a].is_finite()) {
+                return Err(invalid("domain", format!("{:?}", self.domain), "every extent >= 3 diameters"));
+            }
+        }
+        if !(self.upstream >= 1.5 && self.upstream <= self.domain[0] - 1.5) {
+            return Err(invalid(
+                "upstream",
+                self.upstream,
+                format!("1.5 <= upstream <= L_x - 1.5 = {} diameters", self.domain[0] - 1.5),
+            ));
+        }
+        if !(self.cfl > 0.0 && self.cfl <= 1.0) {
+            return Err(invalid("cfl", self.cfl, "0 < CFL <= 1"));
+        }
+        if !(self.min_time >= 0.0 && self.max_time > self.min_time) {
+            return Err(invalid(
+                "max_time",
+                self.max_time,
+                format!("> min_time = {} D/U", self.min_time),
+            ));
+        }
+        if !(self.steady_tolerance > 0.0) {
+            return Err(invalid("steady_tolerance", self.steady_tolerance, "> 0"));
+        }
+        Ok(())
+    }
+}
+
+/// Result of an isolated-body run (coefficients on ½ρU²·D²π/4, or ½ρU²·D per length).
+#[derive(Clone, Debug, Serialize)]
+pub struct IsolatedReport {
+    pub body: BodyKind,
+    pub re: f64,
+    pub d_over_dx: f64,
+    pub domain: [f64; 3],
+    pub upstream: f64,
+    pub lateral: Lateral,
+    pub blockage: f64,
+    /// Drag coefficient (mean over the averaging window when unsteady).
+    pub cd: f64,
+    /// 95 % confidence half-width of `cd` (0 when steady).
+    pub cd_ci95: f64,
+    /// Magnitude of the (mean) lift coefficient vector.
+    pub cl: f64,
+    /// Lift coefficient components [C_y, C_z] (C_z = 0 for the cylinder).
+    pub cl_components: [f64; 2],
+    /// Strouhal number f D / U of the lift (None when steady).
+    pub st: Option<f64>,
+    /// Recirculation length behind the rear surface along the centreline (diameters).
+    pub wake_length: f64,
+    pub steady: bool,
+    /// Relative change of C_d over the last D/U.
+    pub residual: f64,
+    /// Averaging window [t_0, t_1] (D/U) of the unsteady means.
+    pub averaging_window: Option<[f64; 2]>,
+    pub time: f64,
+    pub steps: u64,
+    pub cells: usize,
+    pub grid: [usize; 3],
+    /// Largest marker slip before the last forcing pass / U.
+    pub marker_slip_max: f64,
+    /// max|∇·u| h / max|u|.
+    pub divergence: f64,
+    pub dt: f64,
+    pub wall_s: f64,
+    /// Where the step time went (fractions of the total).
+    pub time_shares: TimeShares,
+}
+
+/// Fractions of the step time per stage of the algorithm.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct TimeShares {
+    pub predictor: f64,
+    pub boundaries: f64,
+    pub helmholtz: f64,
+    pub immersed: f64,
+    pub poisson: f64,
+    pub projection: f64,
+}
+
+impl TimeShares {
+    pub fn of(t: &crate::fluid::Timings) -> Self {
+        let total = t.total().as_secs_f64().max(1e-30);
+        let f = |d: std::time::Duration| d.as_secs_f64() / total;
+        TimeShares {
+            predictor: f(t.predictor),
+            boundaries: f(t.boundaries),
+            helmholtz: f(t.helmholtz),
+            immersed: f(t.immersed),
+            poisson: f(t.poisson),
+            projection: f(t.projection),
+        }
+    }
+}
+
+/// The isolated-body flow, ready to run (or to receive an initial field first).
+pub struct IsolatedBody {
+    setup: IsolatedSetup,
+    fluid: Fluid,
+    centre: [f64; 3],
+}
+
+impl IsolatedBody {
+    pub fn new(setup: IsolatedSetup) -> Result<Self> {
+        setup.validate()?;
+        let two_d = setup.body == BodyKind::Cylinder;
+        let h = 1.0 / setup.d_over_dx;
+        let cells = |l: f64| (l / h).round().max(1.0) as usize;
+        let n = [
+            cells(setup.domain[0]),
+            cells(setup.domain[1]),
+            if two_d { 1 } else { cells(setup.domain[2]) },
+        ];
+        let grid = Grid::new(n, h)?.with_ghost_layers(2)?;
+        let lateral = match setup.lateral {
+            Lateral::FreeSlip => VelocityBc::FreeSlip,
+            Lateral::Periodic => VelocityBc::Periodic,
+        };
+        let mut bcs = BoundaryConditions::periodic()
+            .with(Axis::X, Side::Low, VelocityBc::Inflow(InflowProfile::Uniform([1.0, 0.0, 0.0])))
+            .with(Axis::X, Side::High, VelocityBc::ConvectiveOutflow)
+            .with_both(Axis::Y, lateral.clone());
+        if !two_d {
+            bcs = bcs.with_both(Axis::Z, lateral);
+        }
+        let params = FluidParams {
+            density: 1.0,
+            viscosity: 1.0 / setup.re,
+            advection: true,
+            diffusion: match setup.diffusion {
+                DiffusionChoice::Explicit => Diffusion::Explicit,
+                DiffusionChoice::CrankNicolson => Diffusion::CrankNicolson,
+            },
+            time_step: TimeStepControl::Adaptive {
+                cfl: setup.cfl,
+                fourier: 0.15,
+                max_dt: f64::INFINITY,
+            },
+            ..Default::default()
+        };
+        let mut fluid = Fluid::new(grid.clone(), bcs, params)?;
+        let lengths = grid.lengths();
+        let centre = [
+            setup.upstream + 0.137 * h,
+            0.5 * lengths[1] + 0.071 * h,
+            if two_d { 0.5 * h } else { 0.5 * lengths[2] + 0.053 * h },
+        ];
+        let shape = if two_d {
+            Shape::Cylinder { radius: 0.5 }
+        } else {
+            Shape::Sphere { radius: 0.5 }
+        };
+        let body = Body { shape, centre, motion: Motion::Fixed };
+        fluid.set_immersed(ImmersedBoundaries::new(&grid, vec![body], ForcingParams::default())?)?;
+        fluid.set_velocity(|a, _| if a == Axis::X { 1.0 } else { 0.0 });
+        Ok(IsolatedBody { setup, fluid, centre })
+    }
+
+    pub fn setup(&self) -> &IsolatedSetup {
+        &self.setup
+    }
+    pub fn fluid(&self) -> &Fluid {
+        &self.fluid
+    }
+
+    /// Start from a velocity field of another run on the same grid (a converged field at
+    /// a neighbouring Re saves most of the transient).
+    pub fn set_initial_velocity(&mut self, velocity: &[Field; 3]) -> Result<()> {
+        if velocity[0].n() != self.fluid.grid().n {
+            return Err(invalid(
+                "initial velocity",
+                format!("{:?} cells", velocity[0].n()),
+                format!("the run's grid, {:?} cells", self.fluid.grid().n),
+            ));
+        }
+        self.fluid.set_velocity_fields(velocity);
+        Ok(())
+    }
+
+    /// Drag and lift coefficients from the step-averaged loads: [C_d, C_y, C_z].
+    fn coefficients(&self) -> [f64; 3] {
+        let load = self.fluid.immersed().expect("set at construction").loads()[0];
+        let h = self.fluid.grid().h;
+        // ½ρU² times the frontal area (per unit length for the cylinder: force / h / D).
+        let reference = match self.setup.body {
+            BodyKind::Sphere => 0.5 * PI / 4.0,
+            BodyKind::Cylinder => 0.5 * h,
+        };
+        [load.force[0], load.force[1], load.force[2]].map(|f| f / reference)
+    }
+
+    /// Advance to a steady state or `max_time`, calling `progress(time, C_d)` after each
+    /// step.
+    pub fn run(&mut self, mut progress: impl FnMut(f64, f64)) -> Result<IsolatedReport> {
+        let start = Instant::now();
+        self.fluid.reset_timings();
+        let t0 = self.fluid.time();
+        let mut record: Vec<(f64, [f64; 3])> = Vec::new();
+        let mut steady = false;
+        let mut residual = f64::INFINITY;
+        let mut dt = 0.0;
+        while self.fluid.time() - t0 < self.setup.max_time {
+            dt = self.fluid.step()?.dt;
+            let t = self.fluid.time() - t0;
+            let c = self.coefficients();
+            record.push((t, c));
+            progress(t, c[0]);
+            if t < self.setup.min_time.max(1.0) {
+                continue;
+            }
+            // Coefficients one D/U ago.
+            let back = record.partition_point(|(s, _)| *s <= t - 1.0).saturating_sub(1);
+            let old = record[back].1;
+            let scale = c[0].abs().max(1e-12);
+            residual = (c[0] - old[0]).abs() / scale;
+            let change = (0..3).map(|i| (c[i] - old[i]).abs()).fold(0.0, f64::max) / scale;
+            if change < self.setup.steady_tolerance {
+                steady = true;
+                break;
+            }
+        }
+        let last = record.last().map(|r| r.1).unwrap_or([0.0; 3]);
+        let (cd, cd_ci95, lift, st, window) = if steady {
+            (last[0], 0.0, [last[1], last[2]], None, None)
+        } else {
+            unsteady_statistics(&record)
+        };
+        let ib = self.fluid.immersed().expect("set at construction");
+        Ok(IsolatedReport {
+            body: self.setup.body,
+            re: self.setup.re,
+            d_over_dx: self.setup.d_over_dx,
+            domain: self.setup.domain,
+            upstream: self.setup.upstream,
+            lateral: self.setup.lateral,
+            blockage: self.setup.blockage(),
+            cd,
+            cd_ci95,
+            cl: (lift[0] * lift[0] + lift[1] * lift[1]).sqrt(),
+            cl_components: lift,
+            st,
+            wake_length: self.wake_length(),
+            steady,
+            residual,
+            averaging_window: window,
+            time: self.fluid.time() - t0,
+            steps: record.len() as u64,
+            cells: self.fluid.grid().cells(),
+            grid: self.fluid.grid().n,
+            marker_slip_max: ib.max_slip,
+            divergence: diagnostics::scaled_divergence(self.fluid.velocity(), self.fluid.grid()),
+            dt,
+            wall_s: start.elapsed().as_secs_f64(),
+            time_shares: TimeShares::of(&self.fluid.timings()),
+        })
+    }
+
+    /// Recirculation length (diameters): from the rear surface along the wake centreline
+    /// to where u changes sign back to positive; 0 if u behind the body never reverses.
+    /// u is interpolated with the forcing kernel every h/4.
+    pub fn wake_length(&self) -> f64 {
+        let grid = self.fluid.grid();
+        let u = &self.fluid.velocity()[0];
+        let kernel = self.fluid.immersed().expect("set at construction").params.kernel;
+        let periodic = Axis::ALL.map(|a| self.fluid.boundary_conditions().is_periodic(a));
+        let rear = self.centre[0] + 0.5;
+        let step = 0.25 * grid.h;
+        let end = grid.lengths()[0] - 3.0 * grid.h;
+        let sample = |x: f64| {
+            immersed::interpolate(grid, kernel, u, Location::Face(Axis::X), [x, self.centre[1], self.centre[2]], periodic)
+        };
+        // The kernel smears the body over ~1.5h: the reversed flow must start within 2h.
+        let mut x = rear;
+        let mut reversed = false;
+        let mut previous = (x, 0.0);
+        while x < end {
+            let Some(v) = sample(x) else { break };
+            if v < 0.0 {
+                reversed = true;
+            } else if reversed {
+                // Linear interpolation of the zero crossing.
+                let (x0, v0) = previous;
+                let crossing = x0 + (x - x0) * v0 / (v0 - v);
+                return crossing - rear;
+            } else if x > rear + 2.0 * grid.h {
+                return 0.0;
+            }
+            previous = (x, v);
+            x += step;
+        }
+        if reversed { x - rear } else { 0.0 }
+    }
+}
+
+/// Means over the second half of an unsteady record: (C_d, its 95 % half-width, mean
+/// lift [C_y, C_z], Strouhal number, window). Batches are whole periods of the lift
+/// component with the larger fluctuation (eight equal blocks if fewer than four periods).
+fn unsteady_statistics(record: &[(f64, [f64; 3])]) -> (f64, f64, [f64; 2], Option<f64>, Option<[f64; 2]>) {
+    let t_end = record.last().map(|r| r.0).unwrap_or(0.0);
+    let half = record.partition_point(|r| r.0 < 0.5 * t_end);
+    let window = &record[half..];
+    let times: Vec<f64> = window.iter().map(|r| r.0).collect();
+    let mean_of = |i: usize| diagnostics::time_mean(&times, &window.iter().map(|r| r.1[i]).collect::<Vec<_>>());
+    let lift = [mean_of(1), mean_of(2)];
+    let variance = |i: usize| window.iter().map(|r| (r.1[i] - lift[i - 1]).powi(2)).sum::<f64>();
+    let component = if variance(1) >= variance(2) { 1 } else { 2 };
+    let signal: Vec<f64> = window.iter().map(|r| r.1[component] - lift[component - 1]).collect();
+    let crossings = diagnostics::upward_crossings(&times, &signal);
+    let st = (crossings.len() >= 3)
+        .then(|| (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0]));
+    let drag: Vec<f64> = window.iter().map(|r| r.1[0]).collect();
+    let edges = if crossings.len() >= 5 {
+        crossings.clone()
+    } else {
+        let (a, b) = (times[0], times[times.len() - 1]);
+        (0..=8).map(|i| a + (b - a) * i as f64 / 8.0).collect()
+    };
+    let (cd, ci) = diagnostics::batch_mean_ci95(&times, &drag, &edges);
+    (cd, ci, lift, st, Some([times[0], t_end]))
+}
