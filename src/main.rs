@@ -40,6 +40,9 @@ struct IsolatedArgs {
     /// Longest simulated time (D/U) before the run is declared unsteady.
     #[arg(long)]
     max_time: Option<f64>,
+    /// Steady when C_d and the lift change by less than this fraction of C_d per D/U.
+    #[arg(long, default_value_t = 1e-4)]
+    steady_tolerance: f64,
     #[arg(long)]
     json: bool,
 }
@@ -69,6 +72,7 @@ impl IsolatedArgs {
             s.max_time = t;
             s.min_time = s.min_time.min(0.5 * t);
         }
+        s.steady_tolerance = self.steady_tolerance;
         s.lateral = match self.lateral {
             LateralArg::FreeSlip => Lateral::FreeSlip,
             LateralArg::Periodic => Lateral::Periodic,
@@ -172,6 +176,16 @@ enum Command {
     Sphere(IsolatedArgs),
     /// A 2-D circular cylinder in a uniform stream, per unit length (`--domain LX,LY`).
     Cylinder(IsolatedArgs),
+    /// Run a scene file (TOML; schema in the `ibm::scene` docs): loads.csv, VTK snapshots
+    /// and checkpoints in its output directory.
+    Run {
+        scene: std::path::PathBuf,
+        /// Continue from this checkpoint (written by an earlier run of the same scene).
+        #[arg(long)]
+        restart: Option<std::path::PathBuf>,
+        #[arg(long)]
+        json: bool,
+    },
     /// Literature closure laws: list, evaluate drag, Nusselt, lift and torque.
     Closure {
         #[command(subcommand)]
@@ -459,6 +473,22 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             });
         }
         Command::Closure { command } => run_closure(command)?,
+        Command::Run { scene, restart, json } => {
+            let scene = ibm::scene::Scene::read(&scene)?;
+            let mut next = 0;
+            let r = scene.run(restart.as_deref(), |step, time| {
+                if step >= next {
+                    eprintln!("step {step}, t = {time:.4e} s");
+                    next = step + 100;
+                }
+            })?;
+            emit(json, &r, |r| {
+                format!(
+                    "{} steps to t = {:.4e} s, {:?} cells, {} bodies, {} VTK files, checkpoint {} ({:.1} s)",
+                    r.steps, r.time, r.cells, r.bodies, r.vtk_files, r.checkpoint.display(), r.wall_s
+                )
+            });
+        }
         Command::Sphere(args) => run_isolated(&args, ibm::isolated::BodyKind::Sphere)?,
         Command::Cylinder(args) => run_isolated(&args, ibm::isolated::BodyKind::Cylinder)?,
         Command::Dem { command } => run_dem(command)?,

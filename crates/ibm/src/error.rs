@@ -52,6 +52,12 @@ pub enum Error {
         position: [f64; 3],
         value: f64,
     },
+    /// Reading or writing a file (checkpoint, snapshot, time series, scene).
+    #[error("{path}: {message}")]
+    Io { path: String, message: String },
+    /// A checkpoint that does not match the flow it is loaded into.
+    #[error("checkpoint {path}: {reason}")]
+    Checkpoint { path: String, reason: String },
     /// Errors of the pressure / Helmholtz solvers.
     #[error(transparent)]
     Poisson(#[from] crate::poisson::PoissonError),
@@ -65,5 +71,13 @@ pub(crate) fn invalid(name: &'static str, value: impl ToString, allowed: impl To
         name,
         value: value.to_string(),
         allowed: allowed.to_string(),
+    }
+}
+
+/// Shorthand for I/O failures on `path`.
+pub(crate) fn io(path: &std::path::Path, e: impl std::fmt::Display) -> Error {
+    Error::Io {
+        path: path.display().to_string(),
+        message: e.to_string(),
     }
 }

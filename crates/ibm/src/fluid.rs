@@ -234,22 +234,22 @@ struct Work {
 
 /// An incompressible flow on a staggered grid.
 pub struct Fluid {
-    grid: Grid,
+    pub(crate) grid: Grid,
     bcs: BoundaryConditions,
     params: FluidParams,
-    velocity: [Field; 3],
-    pressure: Field,
+    pub(crate) velocity: [Field; 3],
+    pub(crate) pressure: Field,
     work: Work,
     pressure_solver: Box<dyn PoissonSolver>,
-    mean_flow: MeanFlowState,
+    pub(crate) mean_flow: MeanFlowState,
     /// Net outward volume flux through the inflow faces (m³/s, negative for inflow).
     inflow_flux: f64,
     /// Faces with a convective outflow (fixed at construction).
     outflow_faces: Vec<(Axis, Side)>,
     boundary_speed: f64,
     components: usize,
-    time: f64,
-    steps: u64,
+    pub(crate) time: f64,
+    pub(crate) steps: u64,
     timings: Timings,
     immersed: Option<ImmersedBoundaries>,
 }

@@ -4,8 +4,9 @@
 //! Units are scaled so that the diameter D = 1 m, the free-stream speed U = 1 m/s and
 //! ρ = 1 kg/m³; then μ = 1/Re and times are in D/U. Uniform inflow at x = 0, convective
 //! outflow at x = L_x, free-slip (default) or periodic lateral faces. The body's centre
-//! sits `upstream` diameters behind the inflow, on the lateral mid-planes shifted by a
-//! fraction of a cell so that the grid's symmetry planes do not pin the wake.
+//! sits `upstream` diameters behind the inflow, on the lateral mid-planes (about which
+//! the grid is mirror-symmetric); a small cross-flow puff in the initial field breaks the
+//! symmetry so that unstable wakes shed.
 //!
 //! Steady-state criterion: after `min_time`, the run stops when C_d and every lift
 //! component changed by less than `steady_tolerance · C_d` over the last D/U. A run that
@@ -158,6 +159,8 @@ pub struct IsolatedReport {
     pub cl: f64,
     /// Lift coefficient components [C_y, C_z] (C_z = 0 for the cylinder).
     pub cl_components: [f64; 2],
+    /// Half the peak-to-peak lift over the averaging window (0 when steady).
+    pub cl_amplitude: f64,
     /// Strouhal number f D / U of the lift (None when steady).
     pub st: Option<f64>,
     /// Recirculation length behind the rear surface along the centreline (diameters).
@@ -254,10 +257,12 @@ impl IsolatedBody {
         };
         let mut fluid = Fluid::new(grid.clone(), bcs, params)?;
         let lengths = grid.lengths();
+        // On the lateral mid-planes (the grid is mirror-symmetric about them, so a steady
+        // wake carries no spurious lift); off the x grid lines by a fraction of a cell.
         let centre = [
             setup.upstream + 0.137 * h,
-            0.5 * lengths[1] + 0.071 * h,
-            if two_d { 0.5 * h } else { 0.5 * lengths[2] + 0.053 * h },
+            0.5 * lengths[1],
+            0.5 * if two_d { h } else { lengths[2] },
         ];
         let shape = if two_d {
             Shape::Cylinder { radius: 0.5 }
@@ -266,7 +271,19 @@ impl IsolatedBody {
         };
         let body = Body { shape, centre, motion: Motion::Fixed };
         fluid.set_immersed(ImmersedBoundaries::new(&grid, vec![body], ForcingParams::default())?)?;
-        fluid.set_velocity(|a, _| if a == Axis::X { 1.0 } else { 0.0 });
+        // Uniform stream plus a small cross-flow puff one diameter behind the body: it breaks
+        // the mirror symmetry so an unstable wake starts shedding within a few D/U instead
+        // of waiting for round-off, and it is washed out of a stable one.
+        fluid.set_velocity(|a, x| match a {
+            Axis::X => 1.0,
+            Axis::Y => {
+                let r2: f64 = (0..if two_d { 2 } else { 3 })
+                    .map(|i| (x[i] - centre[i] - if i == 0 { 1.0 } else { 0.0 }).powi(2))
+                    .sum();
+                0.05 * (-r2 / 0.25).exp()
+            }
+            Axis::Z => 0.0,
+        });
         Ok(IsolatedBody { setup, fluid, centre })
     }
 
@@ -334,8 +351,8 @@ impl IsolatedBody {
             }
         }
         let last = record.last().map(|r| r.1).unwrap_or([0.0; 3]);
-        let (cd, cd_ci95, lift, st, window) = if steady {
-            (last[0], 0.0, [last[1], last[2]], None, None)
+        let (cd, cd_ci95, lift, cl_amplitude, st, window) = if steady {
+            (last[0], 0.0, [last[1], last[2]], 0.0, None, None)
         } else {
             unsteady_statistics(&record)
         };
@@ -352,6 +369,7 @@ impl IsolatedBody {
             cd_ci95,
             cl: (lift[0] * lift[0] + lift[1] * lift[1]).sqrt(),
             cl_components: lift,
+            cl_amplitude,
             st,
             wake_length: self.wake_length(),
             steady,
@@ -407,28 +425,48 @@ impl IsolatedBody {
 }
 
 /// Means over the second half of an unsteady record: (C_d, its 95 % half-width, mean
-/// lift [C_y, C_z], Strouhal number, window). Batches are whole periods of the lift
-/// component with the larger fluctuation (eight equal blocks if fewer than four periods).
-fn unsteady_statistics(record: &[(f64, [f64; 3])]) -> (f64, f64, [f64; 2], Option<f64>, Option<[f64; 2]>) {
+/// lift [C_y, C_z], lift amplitude, Strouhal number, window). The lift component with the larger
+/// fluctuation sets the periods; when it has at least four, the means run over whole
+/// periods (one batch per period), otherwise over the half record in eight blocks.
+#[allow(clippy::type_complexity)]
+fn unsteady_statistics(
+    record: &[(f64, [f64; 3])],
+) -> (f64, f64, [f64; 2], f64, Option<f64>, Option<[f64; 2]>) {
     let t_end = record.last().map(|r| r.0).unwrap_or(0.0);
-    let half = record.partition_point(|r| r.0 < 0.5 * t_end);
-    let window = &record[half..];
-    let times: Vec<f64> = window.iter().map(|r| r.0).collect();
-    let mean_of = |i: usize| diagnostics::time_mean(&times, &window.iter().map(|r| r.1[i]).collect::<Vec<_>>());
-    let lift = [mean_of(1), mean_of(2)];
-    let variance = |i: usize| window.iter().map(|r| (r.1[i] - lift[i - 1]).powi(2)).sum::<f64>();
-    let component = if variance(1) >= variance(2) { 1 } else { 2 };
-    let signal: Vec<f64> = window.iter().map(|r| r.1[component] - lift[component - 1]).collect();
-    let crossings = diagnostics::upward_crossings(&times, &signal);
+    let half = &record[record.partition_point(|r| r.0 < 0.5 * t_end)..];
+    let series = |w: &[(f64, [f64; 3])], i: usize| -> (Vec<f64>, Vec<f64>) {
+        (w.iter().map(|r| r.0).collect(), w.iter().map(|r| r.1[i]).collect())
+    };
+    let spread = |i: usize| {
+        let (t, v) = series(half, i);
+        let m = diagnostics::time_mean(&t, &v);
+        v.iter().map(|x| (x - m).powi(2)).sum::<f64>()
+    };
+    let component = if spread(1) >= spread(2) { 1 } else { 2 };
+    let (times, lift) = series(half, component);
+    let level = diagnostics::time_mean(&times, &lift);
+    let centred: Vec<f64> = lift.iter().map(|v| v - level).collect();
+    let crossings = diagnostics::upward_crossings(&times, &centred);
+    let periodic = crossings.len() >= 5;
     let st = (crossings.len() >= 3)
         .then(|| (crossings.len() - 1) as f64 / (crossings[crossings.len() - 1] - crossings[0]));
-    let drag: Vec<f64> = window.iter().map(|r| r.1[0]).collect();
-    let edges = if crossings.len() >= 5 {
-        crossings.clone()
+    let edges = if periodic {
+        crossings
     } else {
-        let (a, b) = (times[0], times[times.len() - 1]);
+        let (a, b) = (times[0], t_end);
         (0..=8).map(|i| a + (b - a) * i as f64 / 8.0).collect()
     };
-    let (cd, ci) = diagnostics::batch_mean_ci95(&times, &drag, &edges);
-    (cd, ci, lift, st, Some([times[0], t_end]))
+    let window = [edges[0], edges[edges.len() - 1]];
+    let (cd, ci) = {
+        let (t, v) = series(half, 0);
+        diagnostics::batch_mean_ci95(&t, &v, &edges)
+    };
+    let mean_over_window = |i: usize| {
+        let (t, v) = series(half, i);
+        let lo = t.partition_point(|&s| s < window[0]);
+        let hi = t.partition_point(|&s| s <= window[1]);
+        diagnostics::time_mean(&t[lo..hi], &v[lo..hi])
+    };
+    let (lo, hi) = centred.iter().fold((0.0f64, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+    (cd, ci, [mean_over_window(1), mean_over_window(2)], 0.5 * (hi - lo), st, Some(window))
 }

@@ -17,7 +17,9 @@ pub mod grid;
 pub mod immersed;
 pub mod isolated;
 pub mod ops;
+pub mod output;
 pub mod poisson;
+pub mod scene;
 
 pub use bc::{BoundaryConditions, InflowProfile, VelocityBc};
 pub use error::{Error, Result};

@@ -1,0 +1,182 @@
+//! Files a run writes: checkpoints (exact restart), legacy-VTK snapshots for ParaView,
+//! and per-body load time series (CSV).
+//!
+//! Checkpoint format (version 1): one header line of `key=value` pairs, then the raw
+//! little-endian f64 values of u, v, w and p including ghost layers, in storage order.
+//! The header carries the grid, time, step count and mean-flow controller state, which
+//! is everything a step depends on: the RK3 scheme's first stage has ζ = 0, so no
+//! right-hand side of the previous step is needed, and Δt follows from the velocity.
+
+use crate::error::{io, Error, Result};
+use crate::field::Field;
+use crate::fluid::Fluid;
+use crate::grid::{Axis, Location};
+use std::io::{BufRead, BufReader, BufWriter, Read, Write};
+use std::path::Path;
+
+const CHECKPOINT_VERSION: u32 = 1;
+
+impl Fluid {
+    /// Write everything needed to continue this run exactly.
+    pub fn save_checkpoint(&self, path: &Path) -> Result<()> {
+        let file = std::fs::File::create(path).map_err(|e| io(path, e))?;
+        let mut w = BufWriter::new(file);
+        let g = &self.grid;
+        writeln!(
+            w,
+            "ibmdem-checkpoint version={CHECKPOINT_VERSION} n={},{},{} ghost={} h={:e} time={:e} steps={} driving_force={:e} bulk_before_correction={:e}",
+            g.n[0], g.n[1], g.n[2], g.ghost, g.h, self.time, self.steps,
+            self.mean_flow.driving_force, self.mean_flow.bulk_before_correction
+        )
+        .map_err(|e| io(path, e))?;
+        for field in self.velocity.iter().chain(std::iter::once(&self.pressure)) {
+            for v in field.data() {
+                w.write_all(&v.to_le_bytes()).map_err(|e| io(path, e))?;
+            }
+        }
+        w.flush().map_err(|e| io(path, e))
+    }
+
+    /// Continue from a checkpoint written by [`Fluid::save_checkpoint`] for the same grid.
+    /// Parameters, boundary conditions and bodies come from this flow, not the file.
+    pub fn load_checkpoint(&mut self, path: &Path) -> Result<()> {
+        let bad = |reason: String| Error::Checkpoint { path: path.display().to_string(), reason };
+        let file = std::fs::File::open(path).map_err(|e| io(path, e))?;
+        let mut r = BufReader::new(file);
+        let mut header = String::new();
+        r.read_line(&mut header).map_err(|e| io(path, e))?;
+        let mut words = header.split_whitespace();
+        if words.next() != Some("ibmdem-checkpoint") {
+            return Err(bad("not an ibmdem checkpoint (bad first word)".into()));
+        }
+        let pairs: std::collections::HashMap<&str, &str> =
+            words.filter_map(|w| w.split_once('=')).collect();
+        let get = |key: &str| pairs.get(key).copied().ok_or_else(|| bad(format!("header lacks `{key}`")));
+        let number = |key: &str| -> Result<f64> {
+            get(key)?.parse().map_err(|_| bad(format!("`{key}` is not a number")))
+        };
+        if get("version")? != CHECKPOINT_VERSION.to_string() {
+            return Err(bad(format!("version {} (this build reads {CHECKPOINT_VERSION})", get("version")?)));
+        }
+        let g = &self.grid;
+        let expected = format!("{},{},{}", g.n[0], g.n[1], g.n[2]);
+        if get("n")? != expected || get("ghost")? != g.ghost.to_string() || (number("h")? - g.h).abs() > 1e-12 * g.h {
+            return Err(bad(format!(
+                "grid n={} ghost={} h={} does not match this run's n={expected} ghost={} h={:e}",
+                get("n")?, get("ghost")?, get("h")?, g.ghost, g.h
+            )));
+        }
+        let time = number("time")?;
+        let steps = get("steps")?.parse().map_err(|_| bad("`steps` is not an integer".into()))?;
+        let driving_force = number("driving_force")?;
+        let bulk_before_correction = number("bulk_before_correction")?;
+        let mut bytes = [0u8; 8];
+        for field in self.velocity.iter_mut().chain(std::iter::once(&mut self.pressure)) {
+            for v in field.data_mut() {
+                r.read_exact(&mut bytes).map_err(|e| bad(format!("truncated data ({e})")))?;
+                *v = f64::from_le_bytes(bytes);
+            }
+        }
+        self.time = time;
+        self.steps = steps;
+        self.mean_flow.driving_force = driving_force;
+        self.mean_flow.bulk_before_correction = bulk_before_correction;
+        Ok(())
+    }
+}
+
+/// Write a legacy-VTK (binary, big-endian) snapshot: cell-centred velocity (face values
+/// averaged onto the centres) and pressure, on a uniform rectilinear lattice of cells.
+pub fn write_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
+    let grid = fluid.grid();
+    let file = std::fs::File::create(path).map_err(|e| io(path, e))?;
+    let mut w = BufWriter::new(file);
+    let [nx, ny, nz] = grid.n;
+    let lower = grid.position(Location::Centre, 0, 0, 0);
+    let mut out = || -> std::io::Result<()> {
+        write!(
+            w,
+            "# vtk DataFile Version 3.0\nibmdem t={:e} step={}\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS {nx} {ny} {nz}\nORIGIN {:e} {:e} {:e}\nSPACING {:e} {:e} {:e}\nPOINT_DATA {}\n",
+            fluid.time(), fluid.steps(), lower[0], lower[1], lower[2], grid.h, grid.h, grid.h, grid.cells()
+        )?;
+        writeln!(w, "SCALARS pressure double 1\nLOOKUP_TABLE default")?;
+        let p = fluid.pressure();
+        for_cells(grid.n, |i, j, k| w.write_all(&p.at(i, j, k).to_be_bytes()))?;
+        writeln!(w, "\nVECTORS velocity double")?;
+        let vel = fluid.velocity();
+        let two_d = grid.is_two_dimensional();
+        for_cells(grid.n, |i, j, k| {
+            for c in Axis::ALL {
+                let value = if two_d && c == Axis::Z { 0.0 } else { centre_value(&vel[c.index()], c, [i, j, k]) };
+                w.write_all(&value.to_be_bytes())?;
+            }
+            Ok(())
+        })?;
+        writeln!(w)?;
+        w.flush()
+    };
+    out().map_err(|e| io(path, e))
+}
+
+/// Average of the two faces of cell (i, j, k) normal to `axis`.
+fn centre_value(field: &Field, axis: Axis, [i, j, k]: [isize; 3]) -> f64 {
+    let mut lower = [i, j, k];
+    lower[axis.index()] -= 1;
+    0.5 * (field.at(i, j, k) + field.at(lower[0], lower[1], lower[2]))
+}
+
+fn for_cells(n: [usize; 3], mut f: impl FnMut(isize, isize, isize) -> std::io::Result<()>) -> std::io::Result<()> {
+    for k in 0..n[2] as isize {
+        for j in 0..n[1] as isize {
+            for i in 0..n[0] as isize {
+                f(i, j, k)?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Per-body force and torque time series, one CSV row per body per record:
+/// `step,time,body,fx,fy,fz,tx,ty,tz` (N, N m; step-averaged loads).
+pub struct LoadsWriter {
+    path: std::path::PathBuf,
+    out: BufWriter<std::fs::File>,
+}
+
+impl LoadsWriter {
+    /// Create the file (appending when `append`, e.g. after a restart) and write the header
+    /// if it is new.
+    pub fn create(path: &Path, append: bool) -> Result<Self> {
+        let exists = append && path.exists();
+        let file = std::fs::OpenOptions::new()
+            .create(true)
+            .append(append)
+            .write(true)
+            .truncate(!append)
+            .open(path)
+            .map_err(|e| io(path, e))?;
+        let mut out = BufWriter::new(file);
+        if !exists {
+            writeln!(out, "step,time,body,fx,fy,fz,tx,ty,tz").map_err(|e| io(path, e))?;
+        }
+        Ok(LoadsWriter { path: path.to_path_buf(), out })
+    }
+
+    /// Append the current loads of every body.
+    pub fn record(&mut self, fluid: &Fluid) -> Result<()> {
+        let Some(ib) = fluid.immersed() else { return Ok(()) };
+        for (b, l) in ib.loads().iter().enumerate() {
+            writeln!(
+                self.out,
+                "{},{:e},{b},{:e},{:e},{:e},{:e},{:e},{:e}",
+                fluid.steps(), fluid.time(), l.force[0], l.force[1], l.force[2], l.torque[0], l.torque[1], l.torque[2]
+            )
+            .map_err(|e| io(&self.path, e))?;
+        }
+        Ok(())
+    }
+
+    pub fn flush(&mut self) -> Result<()> {
+        self.out.flush().map_err(|e| io(&self.path, e))
+    }
+}

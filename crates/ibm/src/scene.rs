@@ -1,0 +1,516 @@
+//! Scene files: the TOML description behind `ibmdem run SCENE.toml`. Everything the
+//! canned cases set up in code can be written here: domain, face conditions, fluid, time
+//! stepping, bodies (inline or from a CSV of positions), forcing, stopping criteria and
+//! output cadence. Unknown keys and unknown values are errors naming the key and the
+//! allowed values. SI units. Example (all tables but `domain` and `fluid` optional):
+//!
+//! ```toml
+//! [domain]
+//! cells = [96, 48, 48]        # n_x, n_y, n_z (n_z = 1: 2-D)
+//! spacing = 0.125             # h (m), the same on every axis
+//! origin = [0.0, 0.0, 0.0]
+//!
+//! [boundaries]                # per face; `x`, `y`, `z` set both faces of an axis
+//! x_low = { type = "inflow", velocity = [1.0, 0.0, 0.0] }
+//! x_high = { type = "outflow" }
+//! y = { type = "free-slip" }  # periodic | wall (velocity = [...]) | free-slip | inflow | outflow
+//! z = { type = "periodic" }
+//!
+//! [fluid]
+//! density = 1.0               # kg/m³
+//! viscosity = 0.01            # Pa s
+//! advection = true
+//! diffusion = "explicit"      # or "crank-nicolson"
+//! body_force = [0.0, 0.0, 0.0]          # N/m³
+//! mean_flow = { axis = "x", bulk_velocity = 1.0 }   # needs a periodic axis
+//!
+//! [time]
+//! cfl = 0.5
+//! fourier = 0.15              # explicit diffusion only
+//! # dt = 1e-3                # fixed Δt instead of the adaptive one
+//!
+//! [forcing]
+//! kernel = "roma3"            # or "peskin4"
+//! corrections = 2
+//! retraction = 0.3            # r_d / h
+//!
+//! [[bodies]]
+//! shape = "sphere"            # or "cylinder" (2-D)
+//! radius = 0.5
+//! centre = [4.0, 3.0, 3.0]
+//! angular_velocity = [0.0, 0.0, 0.0]    # optional: a rotating body
+//!
+//! # bodies_file = "positions.csv"       # x,y,z,radius rows (header line), spheres
+//!
+//! [stop]
+//! end_time = 20.0             # s
+//! max_steps = 100000
+//!
+//! [output]
+//! directory = "out"
+//! vtk_every = 0               # steps between VTK snapshots (0: none)
+//! loads_every = 1             # steps between rows of loads.csv (0: none)
+//! checkpoint_every = 0        # steps between checkpoints (0: only at the end)
+//! ```
+
+use crate::bc::{BoundaryConditions, InflowProfile, VelocityBc};
+use crate::body::{Body, Motion, Shape};
+use crate::error::{invalid, io, Error, Result};
+use crate::fluid::{Diffusion, Fluid, FluidParams, TimeStepControl};
+use crate::forcing::MeanFlowControl;
+use crate::grid::{Axis, Grid, Side};
+use crate::immersed::{kernel::Kernel, ForcingParams, ImmersedBoundaries};
+use crate::output::{write_vtk, LoadsWriter};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    pub domain: DomainSpec,
+    #[serde(default)]
+    pub boundaries: BoundarySpec,
+    pub fluid: FluidSpec,
+    #[serde(default)]
+    pub time: TimeSpec,
+    #[serde(default)]
+    pub forcing: ForcingSpec,
+    #[serde(default)]
+    pub bodies: Vec<BodySpec>,
+    /// CSV of sphere positions `x,y,z,radius` (header line), relative to the scene file.
+    pub bodies_file: Option<PathBuf>,
+    #[serde(default)]
+    pub stop: StopSpec,
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DomainSpec {
+    pub cells: [usize; 3],
+    pub spacing: f64,
+    #[serde(default)]
+    pub origin: [f64; 3],
+}
+
+/// One face's condition.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "type", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum FaceSpec {
+    Periodic,
+    Wall {
+        #[serde(default)]
+        velocity: [f64; 3],
+    },
+    FreeSlip,
+    Inflow { velocity: [f64; 3] },
+    Outflow,
+}
+
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoundarySpec {
+    pub x: Option<FaceSpec>,
+    pub y: Option<FaceSpec>,
+    pub z: Option<FaceSpec>,
+    pub x_low: Option<FaceSpec>,
+    pub x_high: Option<FaceSpec>,
+    pub y_low: Option<FaceSpec>,
+    pub y_high: Option<FaceSpec>,
+    pub z_low: Option<FaceSpec>,
+    pub z_high: Option<FaceSpec>,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum AxisName {
+    X,
+    Y,
+    Z,
+}
+
+impl From<AxisName> for Axis {
+    fn from(a: AxisName) -> Axis {
+        match a {
+            AxisName::X => Axis::X,
+            AxisName::Y => Axis::Y,
+            AxisName::Z => Axis::Z,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeanFlowSpec {
+    pub axis: AxisName,
+    pub bulk_velocity: f64,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum DiffusionSpec {
+    #[default]
+    Explicit,
+    CrankNicolson,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FluidSpec {
+    pub density: f64,
+    pub viscosity: f64,
+    #[serde(default = "yes")]
+    pub advection: bool,
+    #[serde(default)]
+    pub diffusion: DiffusionSpec,
+    #[serde(default)]
+    pub body_force: [f64; 3],
+    pub mean_flow: Option<MeanFlowSpec>,
+}
+
+fn yes() -> bool {
+    true
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    #[serde(default = "default_fourier")]
+    pub fourier: f64,
+    pub dt: Option<f64>,
+}
+
+fn default_cfl() -> f64 {
+    0.5
+}
+fn default_fourier() -> f64 {
+    0.15
+}
+
+impl Default for TimeSpec {
+    fn default() -> Self {
+        TimeSpec { cfl: default_cfl(), fourier: default_fourier(), dt: None }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum KernelSpec {
+    #[default]
+    Roma3,
+    Peskin4,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcingSpec {
+    #[serde(default)]
+    pub kernel: KernelSpec,
+    #[serde(default = "default_corrections")]
+    pub corrections: usize,
+    #[serde(default = "default_retraction")]
+    pub retraction: f64,
+}
+
+fn default_corrections() -> usize {
+    ForcingParams::default().corrections
+}
+fn default_retraction() -> f64 {
+    ForcingParams::default().retraction
+}
+
+impl Default for ForcingSpec {
+    fn default() -> Self {
+        ForcingSpec { kernel: KernelSpec::default(), corrections: default_corrections(), retraction: default_retraction() }
+    }
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ShapeSpec {
+    Sphere,
+    Cylinder,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    pub shape: ShapeSpec,
+    pub radius: f64,
+    pub centre: [f64; 3],
+    pub angular_velocity: Option<[f64; 3]>,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StopSpec {
+    pub end_time: Option<f64>,
+    #[serde(default = "default_max_steps")]
+    pub max_steps: u64,
+}
+
+fn default_max_steps() -> u64 {
+    100_000
+}
+
+impl Default for StopSpec {
+    fn default() -> Self {
+        StopSpec { end_time: None, max_steps: default_max_steps() }
+    }
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    #[serde(default = "default_directory")]
+    pub directory: PathBuf,
+    #[serde(default)]
+    pub vtk_every: u64,
+    #[serde(default = "one")]
+    pub loads_every: u64,
+    #[serde(default)]
+    pub checkpoint_every: u64,
+}
+
+fn default_directory() -> PathBuf {
+    PathBuf::from("out")
+}
+fn one() -> u64 {
+    1
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        OutputSpec { directory: default_directory(), vtk_every: 0, loads_every: 1, checkpoint_every: 0 }
+    }
+}
+
+/// What `Scene::run` did.
+#[derive(Clone, Debug, Serialize)]
+pub struct SceneReport {
+    pub cells: [usize; 3],
+    pub bodies: usize,
+    pub steps: u64,
+    pub time: f64,
+    pub wall_s: f64,
+    /// Step-averaged loads of every body at the end: [fx, fy, fz, tx, ty, tz].
+    pub loads: Vec<[f64; 6]>,
+    pub checkpoint: PathBuf,
+    pub vtk_files: usize,
+}
+
+impl Scene {
+    /// Parse a scene; `base` resolves relative paths (the scene file's directory).
+    pub fn parse(text: &str, base: &Path) -> Result<Self> {
+        let mut scene: Scene = toml::from_str(text).map_err(|e| Error::Io {
+            path: "scene".into(),
+            message: e.to_string(),
+        })?;
+        if let Some(f) = &scene.bodies_file {
+            if f.is_relative() {
+                scene.bodies_file = Some(base.join(f));
+            }
+        }
+        if scene.output.directory.is_relative() {
+            scene.output.directory = base.join(&scene.output.directory);
+        }
+        Ok(scene)
+    }
+
+    /// Read and parse a scene file.
+    pub fn read(path: &Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
+        let base = path.parent().unwrap_or(Path::new("."));
+        Self::parse(&text, base).map_err(|e| match e {
+            Error::Io { message, .. } => Error::Io { path: path.display().to_string(), message },
+            e => e,
+        })
+    }
+
+    fn boundary_conditions(&self) -> Result<BoundaryConditions> {
+        let b = &self.boundaries;
+        let mut bcs = BoundaryConditions::periodic();
+        let faces = [
+            (Axis::X, &b.x, &b.x_low, &b.x_high),
+            (Axis::Y, &b.y, &b.y_low, &b.y_high),
+            (Axis::Z, &b.z, &b.z_low, &b.z_high),
+        ];
+        for (axis, both, low, high) in faces {
+            for (side, one) in [(Side::Low, low), (Side::High, high)] {
+                if both.is_some() && one.is_some() {
+                    return Err(invalid(
+                        "boundaries",
+                        format!("both `{}` and `{}_{}`", axis.name(), axis.name(), if side == Side::Low { "low" } else { "high" }),
+                        "one entry per face",
+                    ));
+                }
+                let spec = one.as_ref().or(both.as_ref()).unwrap_or(&FaceSpec::Periodic);
+                let bc = match spec {
+                    FaceSpec::Periodic => VelocityBc::Periodic,
+                    FaceSpec::Wall { velocity } => VelocityBc::Wall { velocity: *velocity },
+                    FaceSpec::FreeSlip => VelocityBc::FreeSlip,
+                    FaceSpec::Inflow { velocity } => VelocityBc::Inflow(InflowProfile::Uniform(*velocity)),
+                    FaceSpec::Outflow => VelocityBc::ConvectiveOutflow,
+                };
+                bcs = bcs.with(axis, side, bc);
+            }
+        }
+        Ok(bcs)
+    }
+
+    fn bodies(&self) -> Result<Vec<Body>> {
+        let mut bodies: Vec<Body> = self
+            .bodies
+            .iter()
+            .map(|b| Body {
+                shape: match b.shape {
+                    ShapeSpec::Sphere => Shape::Sphere { radius: b.radius },
+                    ShapeSpec::Cylinder => Shape::Cylinder { radius: b.radius },
+                },
+                centre: b.centre,
+                motion: match b.angular_velocity {
+                    Some(w) if w != [0.0; 3] => Motion::Rotating { angular_velocity: w },
+                    _ => Motion::Fixed,
+                },
+            })
+            .collect();
+        if let Some(path) = &self.bodies_file {
+            bodies.extend(read_positions(path)?);
+        }
+        Ok(bodies)
+    }
+
+    /// Build the flow (at rest, at the uniform inflow velocity, or at the controlled bulk
+    /// velocity).
+    pub fn build(&self) -> Result<Fluid> {
+        let d = &self.domain;
+        let forcing = ForcingParams {
+            kernel: match self.forcing.kernel {
+                KernelSpec::Roma3 => Kernel::Roma3,
+                KernelSpec::Peskin4 => Kernel::Peskin4,
+            },
+            corrections: self.forcing.corrections,
+            retraction: self.forcing.retraction,
+        };
+        let bodies = self.bodies()?;
+        let mut grid = Grid::new(d.cells, d.spacing)?.with_origin(d.origin);
+        if !bodies.is_empty() && grid.ghost < forcing.kernel.ghost_layers() {
+            grid = grid.with_ghost_layers(forcing.kernel.ghost_layers())?;
+        }
+        let f = &self.fluid;
+        let params = FluidParams {
+            density: f.density,
+            viscosity: f.viscosity,
+            advection: f.advection,
+            diffusion: match f.diffusion {
+                DiffusionSpec::Explicit => Diffusion::Explicit,
+                DiffusionSpec::CrankNicolson => Diffusion::CrankNicolson,
+            },
+            body_force: f.body_force,
+            mean_flow: f.mean_flow.map(|m| MeanFlowControl { axis: m.axis.into(), bulk_velocity: m.bulk_velocity }),
+            time_step: match self.time.dt {
+                Some(dt) => TimeStepControl::Fixed(dt),
+                None => TimeStepControl::Adaptive { cfl: self.time.cfl, fourier: self.time.fourier, max_dt: f64::INFINITY },
+            },
+            ..Default::default()
+        };
+        let bcs = self.boundary_conditions()?;
+        let inflow = Side::BOTH.iter().find_map(|&s| match bcs.face(Axis::X, s) {
+            VelocityBc::Inflow(InflowProfile::Uniform(u)) => Some(*u),
+            _ => None,
+        });
+        let mut fluid = Fluid::new(grid.clone(), bcs, params)?;
+        if !bodies.is_empty() {
+            fluid.set_immersed(ImmersedBoundaries::new(&grid, bodies, forcing)?)?;
+        }
+        if let Some(u) = inflow {
+            fluid.set_velocity(|a, _| u[a.index()]);
+        }
+        if let Some(m) = &self.fluid.mean_flow {
+            let axis: Axis = m.axis.into();
+            fluid.set_velocity(|a, _| if a == axis { m.bulk_velocity } else { 0.0 });
+        }
+        Ok(fluid)
+    }
+
+    /// Run the scene, optionally continuing from a checkpoint, writing the outputs as
+    /// it goes; `progress(step, time)` is called after every step.
+    pub fn run(&self, restart: Option<&Path>, mut progress: impl FnMut(u64, f64)) -> Result<SceneReport> {
+        let start = Instant::now();
+        let mut fluid = self.build()?;
+        if let Some(path) = restart {
+            fluid.load_checkpoint(path)?;
+        }
+        let out = &self.output;
+        std::fs::create_dir_all(&out.directory).map_err(|e| io(&out.directory, e))?;
+        let mut loads = (out.loads_every > 0)
+            .then(|| LoadsWriter::create(&out.directory.join("loads.csv"), restart.is_some()))
+            .transpose()?;
+        let checkpoint = out.directory.join("checkpoint.bin");
+        let mut vtk_files = 0;
+        let every = |n: u64, step: u64| n > 0 && step % n == 0;
+        let end_time = self.stop.end_time.unwrap_or(f64::INFINITY);
+        while fluid.steps() < self.stop.max_steps && fluid.time() < end_time * (1.0 - 1e-12) {
+            fluid.step()?;
+            let step = fluid.steps();
+            progress(step, fluid.time());
+            if let Some(w) = loads.as_mut().filter(|_| every(out.loads_every, step)) {
+                w.record(&fluid)?;
+            }
+            if every(out.vtk_every, step) {
+                write_vtk(&fluid, &out.directory.join(format!("flow_{step:08}.vtk")))?;
+                vtk_files += 1;
+            }
+            if every(out.checkpoint_every, step) {
+                fluid.save_checkpoint(&checkpoint)?;
+            }
+        }
+        if let Some(w) = loads.as_mut() {
+            w.flush()?;
+        }
+        fluid.save_checkpoint(&checkpoint)?;
+        let loads = fluid
+            .immersed()
+            .map(|ib| ib.loads().iter().map(|l| [l.force[0], l.force[1], l.force[2], l.torque[0], l.torque[1], l.torque[2]]).collect())
+            .unwrap_or_default();
+        Ok(SceneReport {
+            cells: fluid.grid().n,
+            bodies: fluid.immersed().map_or(0, |ib| ib.bodies().len()),
+            steps: fluid.steps(),
+            time: fluid.time(),
+            wall_s: start.elapsed().as_secs_f64(),
+            loads,
+            checkpoint,
+            vtk_files,
+        })
+    }
+}
+
+/// Spheres from a CSV `x,y,z,radius` with a header line (as `dem::packing` writes).
+fn read_positions(path: &Path) -> Result<Vec<Body>> {
+    let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
+    let mut bodies = Vec::new();
+    for (line_no, line) in text.lines().enumerate().skip(1) {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let values: Vec<f64> = line
+            .split(',')
+            .map(|v| v.trim().parse::<f64>())
+            .collect::<std::result::Result<_, _>>()
+            .map_err(|e| io(path, format!("line {}: {e} (expected x,y,z,radius)", line_no + 1)))?;
+        if values.len() != 4 {
+            return Err(io(path, format!("line {}: {} values (expected x,y,z,radius)", line_no + 1, values.len())));
+        }
+        bodies.push(Body {
+            shape: Shape::Sphere { radius: values[3] },
+            centre: [values[0], values[1], values[2]],
+            motion: Motion::Fixed,
+        });
+    }
+    Ok(bodies)
+}
