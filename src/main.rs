@@ -47,6 +47,30 @@ struct IsolatedArgs {
     json: bool,
 }
 
+#[derive(Subcommand)]
+enum CalibrateCommand {
+    /// Isolated-sphere C_d over Re vs Stokes, Schiller–Naumann, Clift–Grace–Weber,
+    /// Haider–Levenspiel and Fornberg: results.csv/json, drag_curve.svg, report.md in --out.
+    DragCurve {
+        /// Reynolds numbers (default 10,20,50,100,200,300; --quick: 20,100,200).
+        #[arg(long, value_delimiter = ',')]
+        re: Option<Vec<f64>>,
+        /// Cells per diameter (default 16; --quick: 10).
+        #[arg(long)]
+        d_over_dx: Option<f64>,
+        /// Coarse grid, compact 12 x 8 x 8 D domain, three Re: minutes on two cores.
+        #[arg(long)]
+        quick: bool,
+        /// Domain LX,LY,LZ in diameters (default 15,10,10; --quick 12,8,8).
+        #[arg(long, value_delimiter = ',')]
+        domain: Option<Vec<f64>>,
+        #[arg(long)]
+        out: std::path::PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
 #[derive(Clone, Copy, ValueEnum)]
 enum LateralArg {
     FreeSlip,
@@ -185,6 +209,11 @@ enum Command {
         restart: Option<std::path::PathBuf>,
         #[arg(long)]
         json: bool,
+    },
+    /// Calibration campaigns: resolved runs compared with (and fitted to) correlations.
+    Calibrate {
+        #[command(subcommand)]
+        command: CalibrateCommand,
     },
     /// Literature closure laws: list, evaluate drag, Nusselt, lift and torque.
     Closure {
@@ -473,6 +502,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             });
         }
         Command::Closure { command } => run_closure(command)?,
+        Command::Calibrate { command } => run_calibrate(command)?,
         Command::Run { scene, restart, json } => {
             let scene = ibm::scene::Scene::read(&scene)?;
             let mut next = 0;
@@ -539,6 +569,63 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     "{}³ {} Poisson, {} threads: median {:.2} ms, best {:.2} ms",
                     r.n, r.bc, r.threads, r.ms_per_solve, r.ms_best
                 )
+            });
+        }
+    }
+    Ok(())
+}
+
+fn run_calibrate(command: CalibrateCommand) -> Result<(), Box<dyn std::error::Error>> {
+    use closures::campaign::{drag_curve, Progress};
+    use indicatif::{ProgressBar, ProgressStyle};
+    match command {
+        CalibrateCommand::DragCurve { re, d_over_dx, quick, domain, out, json } => {
+            let mut params = if quick { drag_curve::DragCurveParams::quick(out) } else { drag_curve::DragCurveParams::full(out) };
+            if let Some(re) = re {
+                params.re = re;
+            }
+            if let Some(d) = d_over_dx {
+                params.d_over_dx = d;
+            }
+            if let Some(d) = domain {
+                if d.len() != 3 {
+                    return Err(format!("--domain {d:?}: give LX,LY,LZ in diameters").into());
+                }
+                params.domain = [d[0], d[1], d[2]];
+                params.upstream = params.upstream.min(d[0] / 3.0);
+            }
+            let bar = ProgressBar::new(1000).with_style(
+                ProgressStyle::with_template("{prefix} [{bar:30}] t = {msg} ({elapsed} elapsed, ETA {eta})")
+                    .expect("valid template")
+                    .progress_chars("=> "),
+            );
+            let points = drag_curve::run(&params, |p| match p {
+                Progress::Started { index, total, label } => {
+                    bar.reset();
+                    bar.set_prefix(format!("[{}/{}] {label}", index + 1, total));
+                }
+                Progress::Step { time, max_time, value } => {
+                    bar.set_position((1000.0 * time / max_time).min(1000.0) as u64);
+                    bar.set_message(format!("{time:.1} D/U, C_d {value:.4}"));
+                }
+                Progress::Finished { label, skipped, wall_s } => {
+                    bar.println(format!("{label}: {} in {wall_s:.1} s", if skipped { "already done" } else { "finished" }));
+                }
+            })?;
+            bar.finish_and_clear();
+            emit(json, &points, |points| {
+                let mut s = format!("{:>6} {:>8} {:>8} {:>8} {:>8} {:>6} {:>8}\n", "Re", "C_d", "CGW", "SN", "Fornberg", "D/h", "wall s");
+                for p in points {
+                    s += &format!(
+                        "{:>6} {:>8.4} {:>8.4} {:>8.4} {:>8} {:>6} {:>8.1}\n",
+                        p.re, p.cd,
+                        p.correlation("clift-grace-weber").unwrap_or(f64::NAN),
+                        p.correlation("schiller-naumann").unwrap_or(f64::NAN),
+                        p.reference.map_or("-".into(), |c| format!("{c:.4}")),
+                        p.d_over_dx, p.wall_s
+                    );
+                }
+                s + &format!("files in {}", params.out.display())
             });
         }
     }

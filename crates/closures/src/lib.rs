@@ -9,6 +9,7 @@
 //!   with standard errors and a comparison against the catalogue.
 //! - [`report`]: CSV, JSON, Markdown tables and SVG plots.
 
+pub mod campaign;
 pub mod convention;
 pub mod correlations;
 pub mod error;

@@ -1,0 +1,285 @@
+//! The single-sphere drag curve: isolated-sphere runs over Re compared with the Stokes,
+//! Schiller–Naumann, Clift–Grace–Weber and Haider–Levenspiel correlations, and with
+//! Fornberg's (1988) resolved values where they exist.
+//!
+//! Points run in increasing Re; each starts from the previous point's converged field
+//! (same grid), which shortens the transient. Output files in `out`:
+//! `results.csv` (re, cd, cl, st, d_over_dx, wall_s, …), `results.json`,
+//! `drag_curve.svg` and `report.md`.
+
+use super::Progress;
+use crate::correlations::drag_model;
+use crate::error::{Error, Result};
+use crate::report::{log_log_plot, significant, write_json, Series, Table};
+use ibm::isolated::{BodyKind, IsolatedBody, IsolatedReport, IsolatedSetup};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Fornberg (1988) steady axisymmetric C_d (reference README §2; marked "check" there).
+pub const FORNBERG: [(f64, f64); 2] = [(100.0, 1.0852), (200.0, 0.7683)];
+
+/// The correlations every point is compared with.
+pub const CORRELATIONS: [&str; 4] = ["stokes", "schiller-naumann", "clift-grace-weber", "haider-levenspiel"];
+
+#[derive(Clone, Debug)]
+pub struct DragCurveParams {
+    /// Reynolds numbers U d / ν.
+    pub re: Vec<f64>,
+    /// Cells per diameter.
+    pub d_over_dx: f64,
+    /// Domain [L_x, L_y, L_z] and the inflow-to-centre distance, in diameters.
+    pub domain: [f64; 3],
+    pub upstream: f64,
+    /// Longest simulated time per point (D/U) before it is declared unsteady.
+    pub max_time: f64,
+    pub out: PathBuf,
+}
+
+impl DragCurveParams {
+    /// The full campaign: Re 10–300 at D/h = 16 in the default 15 × 10 × 10 D domain.
+    pub fn full(out: PathBuf) -> Self {
+        let s = IsolatedSetup::new(BodyKind::Sphere, 100.0, 16.0);
+        DragCurveParams {
+            re: vec![10.0, 20.0, 50.0, 100.0, 200.0, 300.0],
+            d_over_dx: 16.0,
+            domain: s.domain,
+            upstream: s.upstream,
+            max_time: s.max_time,
+            out,
+        }
+    }
+
+    /// `--quick`: Re 20, 100, 200 at D/h = 10 in a 12 × 8 × 8 D domain (blockage 1.2 %):
+    /// about 4.5 minutes on two cores. Measured: +5.0 % against Clift–Grace–Weber at
+    /// Re 20, +3.3 % against Fornberg at Re 100, +1.6 % at Re 200 (D/h = 8 takes 1.8
+    /// minutes and gives +6.3 %, +4.1 %, +2.3 %).
+    pub fn quick(out: PathBuf) -> Self {
+        DragCurveParams {
+            re: vec![20.0, 100.0, 200.0],
+            d_over_dx: 10.0,
+            domain: [12.0, 8.0, 8.0],
+            upstream: 4.0,
+            max_time: 60.0,
+            out,
+        }
+    }
+
+    fn setup(&self, re: f64) -> IsolatedSetup {
+        let mut s = IsolatedSetup::new(BodyKind::Sphere, re, self.d_over_dx);
+        s.domain = self.domain;
+        s.upstream = self.upstream;
+        s.max_time = self.max_time;
+        s
+    }
+}
+
+/// One resolved point and its comparison.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct DragCurvePoint {
+    pub re: f64,
+    pub cd: f64,
+    pub cd_ci95: f64,
+    pub cl: f64,
+    pub st: Option<f64>,
+    pub wake_length: f64,
+    pub steady: bool,
+    pub d_over_dx: f64,
+    pub domain: [f64; 3],
+    pub blockage: f64,
+    pub steps: u64,
+    pub cells: usize,
+    pub wall_s: f64,
+    pub marker_slip_max: f64,
+    /// C_d of each correlation in [`CORRELATIONS`] at this Re.
+    pub correlations: Vec<(String, f64)>,
+    /// Fornberg's C_d where tabulated.
+    pub reference: Option<f64>,
+}
+
+impl DragCurvePoint {
+    fn from_report(r: &IsolatedReport) -> Result<Self> {
+        let correlations = CORRELATIONS
+            .iter()
+            .map(|name| {
+                let v = drag_model(name)?.evaluate(r.re, 0.0)?;
+                Ok((name.to_string(), v.cd.expect("single-particle laws define C_d")))
+            })
+            .collect::<Result<_>>()?;
+        Ok(DragCurvePoint {
+            re: r.re,
+            cd: r.cd,
+            cd_ci95: r.cd_ci95,
+            cl: r.cl,
+            st: r.st,
+            wake_length: r.wake_length,
+            steady: r.steady,
+            d_over_dx: r.d_over_dx,
+            domain: r.domain,
+            blockage: r.blockage,
+            steps: r.steps,
+            cells: r.cells,
+            wall_s: r.wall_s,
+            marker_slip_max: r.marker_slip_max,
+            correlations,
+            reference: fornberg(r.re),
+        })
+    }
+
+    /// C_d of a named correlation.
+    pub fn correlation(&self, name: &str) -> Option<f64> {
+        self.correlations.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
+    }
+
+    fn same_case(&self, params: &DragCurveParams, re: f64) -> bool {
+        self.re == re && self.d_over_dx == params.d_over_dx && self.domain == params.domain
+    }
+}
+
+/// Fornberg's C_d at `re`, if tabulated.
+pub fn fornberg(re: f64) -> Option<f64> {
+    FORNBERG.iter().find(|(r, _)| (*r - re).abs() < 1e-9).map(|(_, c)| *c)
+}
+
+/// Run (or complete) the campaign; returns every point, in increasing Re.
+pub fn run(params: &DragCurveParams, mut progress: impl FnMut(Progress)) -> Result<Vec<DragCurvePoint>> {
+    if params.re.is_empty() || params.re.iter().any(|&r| !(r > 0.0 && r.is_finite())) {
+        return Err(Error::Report(format!("--re {:?}: give one or more Reynolds numbers > 0", params.re)));
+    }
+    std::fs::create_dir_all(&params.out)?;
+    let mut res = params.re.clone();
+    res.sort_by(f64::total_cmp);
+    res.dedup();
+    let mut points = read_results(&params.out.join("results.json"))?;
+    let mut previous: Option<[ibm::Field; 3]> = None;
+    for (index, &re) in res.iter().enumerate() {
+        let label = format!("Re {re}");
+        progress(Progress::Started { index, total: res.len(), label: label.clone() });
+        if let Some(p) = points.iter().find(|p| p.same_case(params, re)) {
+            progress(Progress::Finished { label, skipped: true, wall_s: p.wall_s });
+            previous = None;
+            continue;
+        }
+        let mut setup = params.setup(re);
+        if previous.is_some() {
+            // A converged neighbouring field needs less settling time than a cold start.
+            setup.min_time = setup.min_time.min(4.0);
+        }
+        let mut run = IsolatedBody::new(setup).map_err(|e| Error::Report(e.to_string()))?;
+        if let Some(v) = &previous {
+            run.set_initial_velocity(v).map_err(|e| Error::Report(e.to_string()))?;
+        }
+        let max_time = params.max_time;
+        let report = run
+            .run(|time, value| progress(Progress::Step { time, max_time, value }))
+            .map_err(|e| Error::Report(format!("Re {re}: {e}")))?;
+        previous = Some(run.fluid().velocity().clone());
+        let point = DragCurvePoint::from_report(&report)?;
+        progress(Progress::Finished { label, skipped: false, wall_s: point.wall_s });
+        points.retain(|p| !p.same_case(params, re));
+        points.push(point);
+        points.sort_by(|a, b| a.re.total_cmp(&b.re));
+        write_outputs(&params.out, &points)?;
+    }
+    write_outputs(&params.out, &points)?;
+    Ok(points.into_iter().filter(|p| res.iter().any(|&r| p.same_case(params, r))).collect())
+}
+
+fn read_results(path: &Path) -> Result<Vec<DragCurvePoint>> {
+    if !path.exists() {
+        return Ok(Vec::new());
+    }
+    let text = std::fs::read_to_string(path)?;
+    serde_json::from_str(&text).map_err(|e| Error::Report(format!("{}: {e} (delete it to start afresh)", path.display())))
+}
+
+/// Write results.csv, results.json, drag_curve.svg and report.md.
+pub fn write_outputs(out: &Path, points: &[DragCurvePoint]) -> Result<()> {
+    write_json(&out.join("results.json"), &points)?;
+    let mut columns = vec!["re", "cd", "cd_ci95", "cl", "st", "wake_length", "steady", "d_over_dx", "blockage", "steps", "cells", "wall_s"];
+    columns.extend(CORRELATIONS);
+    let mut csv = Table::new(&columns);
+    for p in points {
+        let mut row = vec![
+            Some(p.re), Some(p.cd), Some(p.cd_ci95), Some(p.cl), p.st, Some(p.wake_length),
+            Some(if p.steady { 1.0 } else { 0.0 }), Some(p.d_over_dx), Some(p.blockage),
+            Some(p.steps as f64), Some(p.cells as f64), Some(p.wall_s),
+        ];
+        row.extend(CORRELATIONS.iter().map(|c| p.correlation(c)));
+        csv.push(row)?;
+    }
+    std::fs::write(out.join("results.csv"), csv.to_csv())?;
+    plot(&out.join("drag_curve.svg"), points)?;
+    std::fs::write(out.join("report.md"), report(points))?;
+    Ok(())
+}
+
+fn plot(path: &Path, points: &[DragCurvePoint]) -> Result<()> {
+    let lo = points.iter().map(|p| p.re).fold(f64::INFINITY, f64::min).min(5.0);
+    let hi = points.iter().map(|p| p.re).fold(0.0, f64::max).max(300.0);
+    let grid: Vec<f64> = (0..=60).map(|i| lo * (hi / lo).powf(i as f64 / 60.0)).collect();
+    let mut series = Vec::new();
+    for name in CORRELATIONS {
+        let model = drag_model(name)?;
+        let curve = grid
+            .iter()
+            .filter(|&&re| name != "stokes" || re <= 20.0)
+            .map(|&re| Ok((re, model.evaluate(re, 0.0)?.cd.unwrap_or(f64::NAN))))
+            .collect::<Result<Vec<_>>>()?;
+        series.push(Series { label: name.into(), points: curve, markers: false });
+    }
+    series.push(Series {
+        label: "Fornberg (1988)".into(),
+        points: FORNBERG.to_vec(),
+        markers: true,
+    });
+    let d = points.first().map_or(0.0, |p| p.d_over_dx);
+    series.push(Series {
+        label: format!("ibmdem, D/h = {d}"),
+        points: points.iter().map(|p| (p.re, p.cd)).collect(),
+        markers: true,
+    });
+    log_log_plot(path, "Isolated sphere: drag coefficient", "Re = U d / nu", "C_d", &series)
+}
+
+fn report(points: &[DragCurvePoint]) -> String {
+    let pct = |a: f64, b: f64| format!("{:+.1} %", 100.0 * (a / b - 1.0));
+    let mut s = String::from("# Single-sphere drag curve\n\n");
+    if let Some(p) = points.first() {
+        s += &format!(
+            "Resolved with ibmdem (direct-forcing IBM, Roma 3-point kernel, 2 corrections, retraction 0.3h): D/h = {}, domain {} × {} × {} D (uniform inflow, convective outflow, free-slip sides), blockage {:.2} %. C_d on ½ρU²πd²/4.\n\n",
+            p.d_over_dx, p.domain[0], p.domain[1], p.domain[2], 100.0 * p.blockage
+        );
+    }
+    s += "| Re | C_d resolved | 95 % CI | C_l | St | wake L/d | Fornberg | Stokes | Schiller–Naumann | Clift–Grace–Weber | Haider–Levenspiel |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for p in points {
+        let corr = |name: &str| p.correlation(name).map_or("–".into(), |c| format!("{} ({})", significant(c, 4), pct(p.cd, c)));
+        s += &format!(
+            "| {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {} | {} |\n",
+            p.re,
+            significant(p.cd, 4),
+            if p.steady { "steady".into() } else { format!("± {}", significant(p.cd_ci95, 2)) },
+            significant(p.cl, 2),
+            p.st.map_or("–".into(), |v| significant(v, 3)),
+            p.wake_length,
+            p.reference.map_or("–".into(), |c| format!("{} ({})", significant(c, 5), pct(p.cd, c))),
+            corr("stokes"),
+            corr("schiller-naumann"),
+            corr("clift-grace-weber"),
+            corr("haider-levenspiel"),
+        );
+    }
+    s += "\nPercentages: resolved C_d relative to each value. Schiller–Naumann is itself about 5 % low near Re 20.\n\n## Speed against error\n\n| Re | D/h | cells | steps | wall time (s) | error vs Fornberg | error vs Clift–Grace–Weber |\n|---|---|---|---|---|---|---|\n";
+    for p in points {
+        s += &format!(
+            "| {} | {} | {} | {} | {:.1} | {} | {} |\n",
+            p.re,
+            p.d_over_dx,
+            p.cells,
+            p.steps,
+            p.wall_s,
+            p.reference.map_or("–".into(), |c| pct(p.cd, c)),
+            p.correlation("clift-grace-weber").map_or("–".into(), |c| pct(p.cd, c)),
+        );
+    }
+    s
+}

@@ -1,0 +1,17 @@
+//! Calibration campaigns: resolved runs → extracted closures → comparison with (and fits
+//! to) the literature, written as CSV, JSON, SVG and Markdown. Results are written as
+//! each point completes, and a rerun with the same output directory skips the points it
+//! already has, so an interrupted campaign loses at most the point in progress.
+
+pub mod drag_curve;
+
+/// What a campaign reports while it runs (the CLI turns this into progress bars).
+#[derive(Clone, Debug)]
+pub enum Progress {
+    /// Point `index` of `total` begins.
+    Started { index: usize, total: usize, label: String },
+    /// A time step of the running point: simulated time (D/U) and the current C_d.
+    Step { time: f64, max_time: f64, value: f64 },
+    /// A point finished (or was found in the output directory and skipped).
+    Finished { label: String, skipped: bool, wall_s: f64 },
+}
