@@ -453,9 +453,12 @@ impl Fluid {
             self.fill_star_ghosts();
             clock.lap(&mut self.timings.helmholtz);
         }
-        if self.immersed.is_some() {
+        if let Some(ib) = &self.immersed {
+            let refresh = ib.near_boundary();
             self.force_immersed_bodies(stage_dt, 2.0 * rk.alpha)?;
-            self.fill_star_ghosts();
+            if refresh {
+                self.fill_star_ghosts();
+            }
             clock.lap(&mut self.timings.immersed);
         }
         let rhs_mean = self.solve_pressure_correction(stage_dt)?;

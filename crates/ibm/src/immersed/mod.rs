@@ -90,6 +90,9 @@ pub struct ImmersedBoundaries {
     stencils: Vec<[Stencils; 3]>,
     /// Largest |U_body − U| at the markers before the last forcing pass (m/s).
     pub max_slip: f64,
+    /// Whether some stencil node lies within the ghost width of a domain face, so that
+    /// the ghost values derived from the forced field must be refreshed after forcing.
+    near_boundary: bool,
     /// h³ (m³).
     cell_volume: f64,
 }
@@ -174,6 +177,7 @@ impl ImmersedBoundaries {
             scratch,
             stencils: Vec::new(),
             max_slip: 0.0,
+            near_boundary: false,
             cell_volume: grid.h.powi(3),
         })
     }
@@ -187,6 +191,8 @@ impl ImmersedBoundaries {
     pub(crate) fn attach(&mut self, grid: &Grid, periodic: [bool; 3]) -> Result<()> {
         let kernel = self.params.kernel;
         let probe = Field::zeros(grid);
+        let g = grid.ghost as isize;
+        let mut near = false;
         let mut stencils = Vec::with_capacity(self.bodies.len());
         for (b, body) in self.bodies.iter().enumerate() {
             let mut per_component: [Stencils; 3] = Default::default();
@@ -203,6 +209,9 @@ impl ImmersedBoundaries {
                     for_each_node(grid, kernel, Location::Face(c), x, periodic, |i, j, k, w| {
                         let index = [i, j, k];
                         for a in 0..3 {
+                            if grid.n[a] > 1 && (index[a] < g || index[a] >= grid.n[a] as isize - g) {
+                                near = true;
+                            }
                             // Faces normal to a bounded axis: index n − 1 is the boundary face.
                             let last = grid.n[a] as isize - if c.index() == a { 2 } else { 1 };
                             if !periodic[a] && grid.n[a] > 1 && !(0..=last).contains(&index[a]) {
@@ -231,7 +240,13 @@ impl ImmersedBoundaries {
             stencils.push(per_component);
         }
         self.stencils = stencils;
+        self.near_boundary = near;
         Ok(())
+    }
+
+    /// Whether forcing changes values that ghost layers are derived from (see `attach`).
+    pub(crate) fn near_boundary(&self) -> bool {
+        self.near_boundary
     }
 
     pub fn bodies(&self) -> &[Body] {
@@ -261,56 +276,61 @@ impl ImmersedBoundaries {
         use rayon::prelude::*;
         let mut slip: f64 = 0.0;
         for pass in 0..=self.params.corrections {
-            for (b, body) in self.bodies.iter().enumerate() {
-                let set = &self.markers[b];
-                let stencils = &self.stencils[b];
-                let fields = [star[0].data(), star[1].data(), star[2].data()];
-                let pass_slip = self.scratch[b]
-                    .par_iter_mut()
-                    .zip(set.offsets.par_iter())
-                    .enumerate()
-                    .map(|(m, (f, o))| {
-                        let x = [
-                            body.centre[0] + o[0],
-                            body.centre[1] + o[1],
-                            body.centre[2] + o[2],
-                        ];
-                        let target = body.velocity_at(x);
-                        let mut s: f64 = 0.0;
-                        for c in 0..components {
-                            let u = stencils[c].interpolate(fields[c], m);
-                            f[c] = (target[c] - u) / stage_dt;
-                            s = s.max((target[c] - u).abs());
-                        }
-                        s
-                    })
-                    .reduce(|| 0.0, f64::max);
-                if pass == self.params.corrections {
-                    slip = slip.max(pass_slip);
-                }
+            // Interpolation: parallel over bodies and, within a body, over markers (one
+            // rayon job per pass, not one per body: dense arrays have many small bodies).
+            let fields = [star[0].data(), star[1].data(), star[2].data()];
+            let pass_slip = self
+                .bodies
+                .par_iter()
+                .zip(self.markers.par_iter())
+                .zip(self.stencils.par_iter())
+                .zip(self.scratch.par_iter_mut())
+                .map(|(((body, set), stencils), forces)| {
+                    forces
+                        .par_iter_mut()
+                        .zip(set.offsets.par_iter())
+                        .enumerate()
+                        .with_min_len(64)
+                        .map(|(m, (f, o))| {
+                            let x = [body.centre[0] + o[0], body.centre[1] + o[1], body.centre[2] + o[2]];
+                            let target = body.velocity_at(x);
+                            let mut s: f64 = 0.0;
+                            for c in 0..components {
+                                let u = stencils[c].interpolate(fields[c], m);
+                                f[c] = (target[c] - u) / stage_dt;
+                                s = s.max((target[c] - u).abs());
+                            }
+                            s
+                        })
+                        .reduce(|| 0.0, f64::max)
+                })
+                .reduce(|| 0.0, f64::max);
+            if pass == self.params.corrections {
+                slip = pass_slip;
             }
-            for (b, set) in self.markers.iter().enumerate() {
-                let cell = self.cell_volume;
-                for (m, (o, f)) in set.offsets.iter().zip(&self.scratch[b]).enumerate() {
-                    for c in 0..components {
-                        self.stencils[b][c].spread(
-                            star[c].data_mut(),
-                            m,
-                            f[c] * stage_dt * set.volume / cell,
-                        );
+            // Spreading: the components are independent fields, so they are spread in
+            // parallel (each a serial scatter over the markers of every body).
+            let cell = self.cell_volume;
+            let (markers, scratch, stencils) = (&self.markers, &self.scratch, &self.stencils);
+            star.par_iter_mut().take(components).enumerate().for_each(|(c, field)| {
+                let data = field.data_mut();
+                for (b, set) in markers.iter().enumerate() {
+                    let scale = stage_dt * set.volume / cell;
+                    for (m, f) in scratch[b].iter().enumerate() {
+                        stencils[b][c].spread(data, m, f[c] * scale);
                     }
+                }
+            });
+            for (b, set) in self.markers.iter().enumerate() {
+                let acc = &mut self.accumulating[b];
+                for (o, f) in set.offsets.iter().zip(&self.scratch[b]) {
                     // Reaction on the body: −ρ F ΔV, and its moment about the centre.
-                    let fb = [
-                        -density * f[0] * set.volume,
-                        -density * f[1] * set.volume,
-                        -density * f[2] * set.volume,
-                    ];
+                    let fb = f.map(|v| -density * v * set.volume);
                     let t = [
                         o[1] * fb[2] - o[2] * fb[1],
                         o[2] * fb[0] - o[0] * fb[2],
                         o[0] * fb[1] - o[1] * fb[0],
                     ];
-                    let acc = &mut self.accumulating[b];
                     for a in 0..3 {
                         acc.force[a] += weight * fb[a];
                         acc.torque[a] += weight * t[a];
