@@ -1,9 +1,10 @@
 //! Issue-3 finite-Re check: random arrays at φ = 0.2, Re = 20, 30 spheres, K
-//! realisations (seeds 1..=K, default 3), D/h ≈ 8. The mean drag-only F must fall inside
+//! realisations (seeds 1..=K, default 3), D/h ≈ 8 (or the second argument). The mean drag-only F must fall inside
 //! ±10 % of the mean of Beetstra, Tenneti and Tang (in the drag-only convention); the
-//! scatter between realisations is reported. Cost: about 90 s per realisation.
+//! scatter between realisations is reported. Cost: about 20 s per realisation at
+//! D/h 8, several minutes at D/h 16.
 //!
-//! `cargo run --release --example validate_random_array [-- K]`
+//! `cargo run --release --example validate_random_array [-- K [D/h]]`
 
 use closures::correlations::drag_model;
 use ibmdem::cases::arrays::{periodic_array, Lattice};
@@ -13,6 +14,7 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(3);
+    let d_over_dx: f64 = std::env::args().nth(2).and_then(|a| a.parse().ok()).unwrap_or(8.0);
     let (phi, re) = (0.2, 20.0);
     let mut values = Vec::new();
     for seed in 1..=k {
@@ -23,7 +25,7 @@ fn main() {
             },
             phi,
             re,
-            8.0,
+            d_over_dx,
         )
         .expect("run");
         println!("seed {seed}: F_drag = {:.4} (D/h {:.2}, {:?} cells, {} steps, {:.0} s, residual {:.1e})", r.f_drag, r.d_over_dx, r.cells, r.steps, r.wall_s, r.residual);

@@ -182,6 +182,10 @@ enum Command {
         /// Random arrays: number of particles.
         #[arg(long, default_value_t = 30)]
         particles: usize,
+        /// Sphere centres from a CSV `x,y,z,radius` (header line; e.g. a dem packing):
+        /// overrides --lattice; the periodic cube is the one the spheres fill at --phi.
+        #[arg(long)]
+        positions: Option<std::path::PathBuf>,
         #[arg(long)]
         json: bool,
     },
@@ -529,15 +533,19 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             d_over_dx,
             seed,
             particles,
+            positions,
             json,
         } => {
             use cases::arrays::Lattice;
-            let lattice = match lattice {
+            let lattice = match (positions, lattice) {
+                (Some(path), _) => cases::arrays::read_positions(&path)?,
+                (None, lattice) => match lattice {
                 LatticeArg::Sc => Lattice::SimpleCubic,
                 LatticeArg::Bcc => Lattice::BodyCentredCubic,
                 LatticeArg::Fcc => Lattice::FaceCentredCubic,
                 LatticeArg::Square => Lattice::Square,
                 LatticeArg::Random => Lattice::Random { particles, seed },
+                },
             };
             let r = cases::arrays::periodic_array(lattice, phi, re, d_over_dx)?;
             emit(json, &r, |r| {

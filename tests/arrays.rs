@@ -137,3 +137,22 @@ fn close_pairs_periodic_straddling_and_overlap() {
     )
     .is_err());
 }
+
+/// `--positions`: a packing written to CSV and read back gives the same array as the
+/// generated one, and a centre outside the cube implied by φ is refused.
+#[test]
+fn positions_file_reproduces_the_generated_random_array() {
+    use ibmdem::cases::arrays::read_positions;
+    let dir = std::env::temp_dir().join(format!("ibmdem-positions-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("packing.csv");
+    let (n, phi, seed) = (8, 0.2, 3);
+    dem::packing::random_sequential(n, 0.5, phi, 0.1, seed).unwrap().write_csv(&path).unwrap();
+    let from_file = periodic_array(read_positions(&path).unwrap(), phi, 10.0, 6.0).unwrap();
+    let generated = periodic_array(Lattice::Random { particles: n, seed }, phi, 10.0, 6.0).unwrap();
+    assert_eq!(from_file.n_particles, n);
+    assert!((from_file.k_total / generated.k_total - 1.0).abs() < 1e-9, "{} vs {}", from_file.k_total, generated.k_total);
+    std::fs::write(&path, "x,y,z,radius\n0.5,0.5,0.5,0.5\n9.0,0.5,0.5,0.5\n").unwrap();
+    let e = periodic_array(read_positions(&path).unwrap(), phi, 10.0, 6.0).err().unwrap().to_string();
+    assert!(e.contains("outside the periodic cube"), "{e}");
+}

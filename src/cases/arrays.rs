@@ -16,8 +16,35 @@ use serde::Serialize;
 use std::f64::consts::PI;
 use std::time::Instant;
 
+/// Read sphere centres and the common radius from a CSV `x,y,z,radius` with a header
+/// line (what `dem::packing` writes).
+pub fn read_positions(path: &std::path::Path) -> Result<Lattice, Box<dyn std::error::Error>> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut centres = Vec::new();
+    let mut radius = None;
+    for (n, line) in text.lines().enumerate().skip(1).filter(|(_, l)| !l.trim().is_empty()) {
+        let v: Vec<f64> = line
+            .split(',')
+            .map(|x| x.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("{} line {}: {e} (expected x,y,z,radius)", path.display(), n + 1))?;
+        if v.len() != 4 {
+            return Err(format!("{} line {}: {} values (expected x,y,z,radius)", path.display(), n + 1, v.len()).into());
+        }
+        if radius.is_some_and(|r: f64| (r - v[3]).abs() > 1e-9 * r) {
+            return Err(format!("{} line {}: radius {} differs from {} (equal spheres only)", path.display(), n + 1, v[3], radius.unwrap()).into());
+        }
+        radius = Some(v[3]);
+        centres.push([v[0], v[1], v[2]]);
+    }
+    Ok(Lattice::Positions {
+        centres: std::sync::Arc::new(centres),
+        radius: radius.ok_or_else(|| format!("{}: no spheres", path.display()))?,
+    })
+}
+
 /// Lattices of a periodic array.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Lattice {
     SimpleCubic,
     BodyCentredCubic,
@@ -29,6 +56,13 @@ pub enum Lattice {
         particles: usize,
         seed: u64,
     },
+    /// Equal spheres at given centres (any length unit) with the given radius; the
+    /// periodic cube is the one in which they fill the requested φ, and every centre
+    /// must lie in it (e.g. a `dem::packing` CSV written at that φ).
+    Positions {
+        centres: std::sync::Arc<Vec<[f64; 3]>>,
+        radius: f64,
+    },
 }
 
 impl Lattice {
@@ -39,6 +73,7 @@ impl Lattice {
             Lattice::FaceCentredCubic => "fcc",
             Lattice::Square => "square",
             Lattice::Random { .. } => "random",
+            Lattice::Positions { .. } => "positions",
         }
     }
 }
@@ -93,7 +128,9 @@ fn cubic_sites(lattice: Lattice) -> Vec<[f64; 3]> {
         Lattice::FaceCentredCubic => {
             vec![[0.0; 3], [0.5, 0.5, 0.0], [0.5, 0.0, 0.5], [0.0, 0.5, 0.5]]
         }
-        Lattice::Random { .. } => unreachable!("random arrays come from a packing"),
+        Lattice::Random { .. } | Lattice::Positions { .. } => {
+            unreachable!("random and file arrays carry their own sites")
+        }
     }
 }
 
@@ -117,12 +154,12 @@ pub fn periodic_array(
     }
     let two_d = lattice == Lattice::Square;
     // Unit positions in a box of side 1 (fractions) and the diameter in box units.
-    let (sites, d_box): (Vec<[f64; 3]>, f64) = match lattice {
+    let (sites, d_box): (Vec<[f64; 3]>, f64) = match &lattice {
         Lattice::Random { particles, seed } => {
             let p = if phi <= 0.35 {
-                dem::packing::random_sequential(particles, 0.5, phi, 0.1, seed)?
+                dem::packing::random_sequential(*particles, 0.5, phi, 0.1, *seed)?
             } else {
-                dem::packing::periodic(particles, 0.5, phi, 0.1, seed)?
+                dem::packing::periodic(*particles, 0.5, phi, 0.1, *seed)?
             };
             (
                 p.centres
@@ -132,9 +169,23 @@ pub fn periodic_array(
                 1.0 / p.box_length,
             )
         }
-        Lattice::Square => (cubic_sites(lattice), (4.0 * phi / PI).sqrt()),
+        Lattice::Positions { centres, radius } => {
+            if centres.is_empty() || !(*radius > 0.0) {
+                return Err(format!("positions: {} spheres of radius {radius}: need at least one sphere of radius > 0", centres.len()).into());
+            }
+            let box_length = (centres.len() as f64 * 4.0 / 3.0 * PI * radius.powi(3) / phi).cbrt();
+            if let Some(c) = centres.iter().find(|c| c.iter().any(|&v| !(0.0..box_length).contains(&v))) {
+                return Err(format!(
+                    "positions: centre {c:?} lies outside the periodic cube [0, {box_length:.6}) in which {} spheres of radius {radius} fill phi = {phi}",
+                    centres.len()
+                )
+                .into());
+            }
+            (centres.iter().map(|c| c.map(|v| v / box_length)).collect(), 2.0 * radius / box_length)
+        }
+        Lattice::Square => (cubic_sites(lattice.clone()), (4.0 * phi / PI).sqrt()),
         _ => {
-            let sites = cubic_sites(lattice);
+            let sites = cubic_sites(lattice.clone());
             (
                 sites.clone(),
                 (6.0 * phi / (PI * sites.len() as f64)).cbrt(),
@@ -177,7 +228,7 @@ pub fn periodic_array(
     // A sub-cell offset keeps the bodies off the grid's symmetry planes.
     let shift = [0.137 * h, -0.071 * h, if two_d { 0.0 } else { 0.053 * h }];
     // Lattice sites start at the cell centre (a packing's positions are used as they are).
-    let origin = if matches!(lattice, Lattice::Random { .. }) {
+    let origin = if matches!(lattice, Lattice::Random { .. } | Lattice::Positions { .. }) {
         0.0
     } else {
         0.5 * length
