@@ -8,7 +8,7 @@
 //!
 //! `cargo run --release --example array_point`
 
-use ibmdem::cases::arrays::{periodic_array, Lattice};
+use ibm::arrays::{periodic_array, Lattice};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let r = periodic_array(Lattice::SimpleCubic, 0.125, 0.0, 8.0)?;

@@ -7,7 +7,7 @@
 //! `cargo run --release --example validate_random_array [-- K [D/h]]`
 
 use closures::correlations::drag_model;
-use ibmdem::cases::arrays::{periodic_array, Lattice};
+use ibm::arrays::{periodic_array, Lattice};
 
 fn main() {
     let k: u64 = std::env::args()

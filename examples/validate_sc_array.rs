@@ -4,9 +4,9 @@
 //!
 //! `cargo run --release --example validate_sc_array`
 
-use ibmdem::cases::arrays::{periodic_array, Lattice};
+use ibm::arrays::{periodic_array, Lattice};
 
-fn simple_cubic_stokes(phi: f64, d_over_dx: f64) -> ibmdem::cases::arrays::PeriodicArrayReport {
+fn simple_cubic_stokes(phi: f64, d_over_dx: f64) -> ibm::arrays::PeriodicArrayReport {
     periodic_array(Lattice::SimpleCubic, phi, 0.0, d_over_dx).expect("run")
 }
 

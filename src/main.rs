@@ -536,9 +536,9 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             positions,
             json,
         } => {
-            use cases::arrays::Lattice;
+            use ibm::arrays::Lattice;
             let lattice = match (positions, lattice) {
-                (Some(path), _) => cases::arrays::read_positions(&path)?,
+                (Some(path), _) => ibm::arrays::read_positions(&path)?,
                 (None, lattice) => match lattice {
                 LatticeArg::Sc => Lattice::SimpleCubic,
                 LatticeArg::Bcc => Lattice::BodyCentredCubic,
@@ -547,7 +547,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 LatticeArg::Random => Lattice::Random { particles, seed },
                 },
             };
-            let r = cases::arrays::periodic_array(lattice, phi, re, d_over_dx)?;
+            let r = ibm::arrays::periodic_array(lattice, phi, re, d_over_dx)?;
             emit(json, &r, |r| {
                 format!(
                     "{} array, phi = {:.4}, Re = {}, D/h = {:.2}, {} particles: K = {:.4}, F_drag = {:.4}, dp/dx = {:.4e}, slip {:.2e}, {} steps, {:.1} s",
@@ -560,7 +560,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             d_over_dx,
             json,
         } => {
-            let r = cases::arrays::rotating_sphere(re_omega, d_over_dx)?;
+            let r = ibm::arrays::rotating_sphere(re_omega, d_over_dx)?;
             emit(json, &r, |r| {
                 format!("rotating sphere Re_omega = {}, D/h = {}: T/T_Stokes = {:.4} ({} steps, {:.1} s)", r.re_omega, r.d_over_dx, r.ratio, r.steps, r.wall_s)
             });

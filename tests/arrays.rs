@@ -2,9 +2,9 @@
 //! c = 0.064 at D/h ≈ 8 within the documented band, and the error falls at D/h ≈ 12.
 //! The D/h = 16 acceptance run is `cargo run --release --example validate_sc_array`.
 
-use ibmdem::cases::arrays::{periodic_array, Lattice};
+use ibm::arrays::{periodic_array, Lattice};
 
-fn simple_cubic_stokes(phi: f64, d_over_dx: f64) -> ibmdem::cases::arrays::PeriodicArrayReport {
+fn simple_cubic_stokes(phi: f64, d_over_dx: f64) -> ibm::arrays::PeriodicArrayReport {
     periodic_array(Lattice::SimpleCubic, phi, 0.0, d_over_dx).expect("run")
 }
 
@@ -55,7 +55,7 @@ fn simple_cubic_stokes_array_converges_to_zick_homsy() {
 /// O((a/L)³) ≈ 0.1 %): torque within 3 % of 8πμa³Ω at D/h = 8 (measured +2.6 %).
 #[test]
 fn rotating_sphere_torque_matches_stokes() {
-    let r = ibmdem::cases::arrays::rotating_sphere(0.1, 8.0).unwrap();
+    let r = ibm::arrays::rotating_sphere(0.1, 8.0).unwrap();
     assert!((r.ratio - 1.0).abs() < 0.03, "T/T_Stokes = {}", r.ratio);
 }
 
@@ -142,7 +142,7 @@ fn close_pairs_periodic_straddling_and_overlap() {
 /// generated one, and a centre outside the cube implied by φ is refused.
 #[test]
 fn positions_file_reproduces_the_generated_random_array() {
-    use ibmdem::cases::arrays::read_positions;
+    use ibm::arrays::read_positions;
     let dir = std::env::temp_dir().join(format!("ibmdem-positions-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("packing.csv");

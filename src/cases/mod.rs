@@ -1,7 +1,6 @@
 //! Canned verification cases shared by the CLI, the test suite and the benchmarks.
 //! Each returns a serialisable report; none prints to stdout.
 
-pub mod arrays;
 pub mod bench;
 pub mod cavity;
 pub mod channel;

@@ -6,6 +6,7 @@
 //! behind one trait ([`poisson`]): fast transforms + tridiagonal, and a faer sparse
 //! Cholesky reference. SI units throughout.
 
+pub mod arrays;
 pub mod bc;
 pub mod body;
 pub mod diagnostics;

@@ -7,9 +7,9 @@
 //! The solid fraction is honoured exactly: the cell is rounded to whole cells and the
 //! diameter adjusted; the D/h actually used is reported.
 
-use ibm::body::{Body, Motion, Shape};
-use ibm::immersed::{ForcingParams, ImmersedBoundaries};
-use ibm::{
+use crate::body::{Body, Motion, Shape};
+use crate::immersed::{ForcingParams, ImmersedBoundaries};
+use crate::{
     Axis, BoundaryConditions, Diffusion, Fluid, FluidParams, Grid, MeanFlowControl, TimeStepControl,
 };
 use serde::Serialize;
@@ -299,7 +299,7 @@ pub fn periodic_array(
         previous = k;
     }
     let ib = fluid.immersed().unwrap();
-    let mean = |f: &dyn Fn(&ibm::immersed::BodyLoads) -> [f64; 3]| {
+    let mean = |f: &dyn Fn(&crate::immersed::BodyLoads) -> [f64; 3]| {
         let mut m = [0.0; 3];
         for l in ib.loads() {
             let v = f(l);
@@ -323,7 +323,7 @@ pub fn periodic_array(
     for k in 0..cells[2] as isize {
         for j in 0..cells[1] as isize {
             for i in 0..cells[0] as isize {
-                let x = grid.position(ibm::Location::Face(Axis::X), i, j, k);
+                let x = grid.position(crate::Location::Face(Axis::X), i, j, k);
                 let inside = ib.bodies().iter().any(|b| {
                     let d: f64 = (0..if two_d { 2 } else { 3 })
                         .map(|a| {
@@ -372,7 +372,7 @@ pub fn periodic_array(
         torque_per_particle: torque,
         lift_per_particle: [0.0, force[1], force[2]],
         marker_slip_max: ib.max_slip / u_s,
-        divergence: ibm::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid()),
+        divergence: crate::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid()),
         dt,
         residual,
         steps: fluid.steps(),
