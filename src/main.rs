@@ -69,6 +69,35 @@ enum CalibrateCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Periodic fixed-array sweep over phi and Re: drag in both conventions, compared with
+    /// the dense laws (random) or Zick & Homsy (SC, Stokes); Tenneti-form fit for random.
+    Arrays {
+        #[arg(long, value_enum)]
+        lattice: CampaignLattice,
+        #[arg(long, value_delimiter = ',', required = true)]
+        phi: Vec<f64>,
+        #[arg(long, value_delimiter = ',', required = true)]
+        re: Vec<f64>,
+        #[arg(long, default_value_t = 16.0)]
+        d_over_dx: f64,
+        /// Random arrays: packings per point.
+        #[arg(long, default_value_t = 3)]
+        realisations: usize,
+        /// Random arrays: spheres per packing (>= 30).
+        #[arg(long, default_value_t = 30)]
+        particles: usize,
+        #[arg(long)]
+        out: std::path::PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+enum CampaignLattice {
+    Sc,
+    Fcc,
+    Random,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -584,9 +613,43 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
 }
 
 fn run_calibrate(command: CalibrateCommand) -> Result<(), Box<dyn std::error::Error>> {
-    use closures::campaign::{drag_curve, Progress};
+    use closures::campaign::{arrays, drag_curve, Progress};
     use indicatif::{ProgressBar, ProgressStyle};
     match command {
+        CalibrateCommand::Arrays { lattice, phi, re, d_over_dx, realisations, particles, out, json } => {
+            let params = arrays::ArraysParams {
+                kind: match lattice {
+                    CampaignLattice::Sc => arrays::ArrayKind::Sc,
+                    CampaignLattice::Fcc => arrays::ArrayKind::Fcc,
+                    CampaignLattice::Random => arrays::ArrayKind::Random,
+                },
+                phi,
+                re,
+                d_over_dx,
+                realisations,
+                particles,
+                out,
+            };
+            let bar = ProgressBar::new_spinner().with_style(
+                ProgressStyle::with_template("{spinner} {prefix} ({elapsed} elapsed)").expect("valid template"),
+            );
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            let results = arrays::run(&params, |p| match p {
+                Progress::Started { index, total, label } => bar.set_prefix(format!("[{}/{}] {label}", index + 1, total)),
+                Progress::Step { .. } => {}
+                Progress::Finished { label, skipped, wall_s } => {
+                    bar.println(format!("{label}: {} in {wall_s:.1} s", if skipped { "already done" } else { "finished" }))
+                }
+            })?;
+            bar.finish_and_clear();
+            emit(json, &results, |r| {
+                let mut s = format!("{:>6} {:>6} {:>10} {:>8} {:>10}\n", "phi", "Re", "F_drag", "s.d.", "F_total");
+                for p in &r.points {
+                    s += &format!("{:>6} {:>6} {:>10.4} {:>8.4} {:>10.4}\n", p.phi, p.re, p.f_drag, p.f_drag_sd, p.f_total);
+                }
+                s + &format!("files in {}", params.out.display())
+            });
+        }
         CalibrateCommand::DragCurve { re, d_over_dx, quick, domain, out, json } => {
             let mut params = if quick { drag_curve::DragCurveParams::quick(out) } else { drag_curve::DragCurveParams::full(out) };
             if let Some(re) = re {

@@ -63,3 +63,77 @@ fn miniature_drag_curve_campaign_writes_its_files_and_resumes() {
     .unwrap();
     assert_eq!(skipped, 2);
 }
+
+/// The random-array fit recovers the coefficients of a known Tenneti-form law from
+/// synthetic campaign runs (2 % multiplicative noise, 3 realisations per point): every
+/// coefficient within 3 standard errors of the truth. Ordered arrays are not fitted.
+#[test]
+fn random_array_fit_recovers_a_known_law() {
+    use closures::campaign::arrays::{fit_random_arrays, ArrayKind, ArrayRun};
+    use closures::fit::{ParametricLaw, TennetiForm};
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+    let truth = [5.81, 0.48, 0.95, 0.61];
+    let noise = Normal::new(0.0, 0.02).unwrap();
+    for seed in 0..3u64 {
+        let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+        let mut runs = Vec::new();
+        for phi in [0.1, 0.2, 0.3, 0.4, 0.5] {
+            for re in [0.0, 10.0, 20.0, 50.0, 100.0, 200.0] {
+                for realisation in 1..=3 {
+                    let f_total = TennetiForm.value(re, phi, &truth) * (1.0 + noise.sample(&mut rng));
+                    runs.push(ArrayRun {
+                        kind: ArrayKind::Random,
+                        phi,
+                        re,
+                        seed: Some(realisation),
+                        d_over_dx: 16.0,
+                        n_particles: 30,
+                        f_drag: f_total * (1.0 - phi),
+                        f_total,
+                        marker_slip_max: 0.0,
+                        steps: 0,
+                        wall_s: 0.0,
+                    });
+                }
+            }
+        }
+        let fit = fit_random_arrays(&runs).unwrap();
+        for ((name, v), (se, t)) in fit.names.iter().zip(&fit.parameters).zip(fit.standard_errors.iter().zip(truth)) {
+            assert!((v - t).abs() < 3.0 * se, "seed {seed}: {name} = {v} ± {se}, truth {t}");
+        }
+        runs[0].kind = ArrayKind::Sc;
+        assert!(fit_random_arrays(&runs).is_err());
+    }
+}
+
+/// A miniature ordered-array sweep: SC at φ = 0.125, Stokes and Re 10, D/h ≈ 6; the
+/// Stokes point is compared with Zick & Homsy (measured +16.0 % at D/h 6.2, consistent
+/// with +8.8 % at D/h 8 and the order 2.3 of the SC convergence study; band 20 %) and
+/// no fit is attempted.
+#[test]
+fn miniature_sc_array_sweep_writes_its_files() {
+    use closures::campaign::arrays::{run, ArrayKind, ArraysParams};
+    let out = std::env::temp_dir().join(format!("ibmdem-arrays-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let params = ArraysParams {
+        kind: ArrayKind::Sc,
+        phi: vec![0.125],
+        re: vec![0.0, 10.0],
+        d_over_dx: 6.0,
+        realisations: 1,
+        particles: 30,
+        out: out.clone(),
+    };
+    let r = run(&params, |_| {}).unwrap();
+    assert_eq!(r.points.len(), 2);
+    let stokes = &r.points[0];
+    let k = stokes.reference_k.expect("Zick & Homsy at c = 0.125");
+    eprintln!("SC 0.125 D/h {:.2}: K {:.4} vs {k} ({:+.1} %)", stokes.d_over_dx, stokes.f_total, 100.0 * (stokes.f_total / k - 1.0));
+    assert!((stokes.f_total / k - 1.0).abs() < 0.2, "K = {}", stokes.f_total);
+    assert!(r.points[1].f_drag > stokes.f_drag, "drag rises with Re");
+    assert!(r.fit.is_none() && r.fit_note.is_some());
+    for file in ["runs.json", "results.csv", "results.json", "arrays.svg", "report.md"] {
+        assert!(out.join(file).exists(), "{file}");
+    }
+}

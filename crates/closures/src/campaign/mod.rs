@@ -3,6 +3,7 @@
 //! each point completes, and a rerun with the same output directory skips the points it
 //! already has, so an interrupted campaign loses at most the point in progress.
 
+pub mod arrays;
 pub mod drag_curve;
 
 /// What a campaign reports while it runs (the CLI turns this into progress bars).
