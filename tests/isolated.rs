@@ -93,23 +93,41 @@ fn bad_isolated_setups_are_refused() {
     assert!(e.contains("domain"), "{e}");
 }
 
-/// A body whose kernel would reach a wall (no near-wall treatment yet) is refused at
-/// attach time, with the clearance it needs; the same body further in is accepted.
+/// Near a wall the kernel is renormalised: a sphere one cell from a no-slip wall is
+/// accepted, one crossing it is refused naming the allowed range, and the flow past the
+/// near-wall sphere in a wall-bounded periodic channel stays stable and divergence-free
+/// with bounded marker slip.
 #[test]
-fn bodies_must_clear_non_periodic_boundaries() {
+fn spheres_near_walls_are_stable_and_crossing_bodies_refused() {
     use ibm::body::{Body, Motion, Shape};
     use ibm::immersed::{ForcingParams, ImmersedBoundaries};
-    use ibm::{Axis, BoundaryConditions, Fluid, FluidParams, Grid, VelocityBc};
-    let grid = Grid::new([32, 16, 16], 1.0).unwrap();
-    let bcs = BoundaryConditions::periodic().with_both(Axis::X, VelocityBc::no_slip());
-    let attach = |x: f64, y: f64| {
-        let mut fluid = Fluid::new(grid.clone(), bcs.clone(), FluidParams::default()).unwrap();
-        let body = Body { shape: Shape::Sphere { radius: 4.0 }, centre: [x, y, 8.0], motion: Motion::Fixed };
-        fluid.set_immersed(ImmersedBoundaries::new(&grid, vec![body], ForcingParams::default()).unwrap())
+    use ibm::{Axis, BoundaryConditions, Fluid, FluidParams, Grid, MeanFlowControl, VelocityBc};
+    let grid = Grid::new([32, 16, 24], 1.0).unwrap();
+    let bcs = BoundaryConditions::periodic().with_both(Axis::Z, VelocityBc::no_slip());
+    let params = FluidParams {
+        viscosity: 0.1,
+        mean_flow: Some(MeanFlowControl { axis: Axis::X, bulk_velocity: 1.0 }),
+        time_step: ibm::TimeStepControl::Adaptive { cfl: 0.5, fourier: 0.15, max_dt: f64::INFINITY },
+        ..Default::default()
     };
-    let e = attach(5.0, 8.0).err().expect("kernel reaches the wall").to_string();
-    assert!(e.contains("non-periodic boundary"), "{e}");
-    assert!(attach(7.0, 8.0).is_ok());
-    // Across the periodic y boundary the stencil wraps: accepted.
-    assert!(attach(16.0, 1.0).is_ok());
+    let build = |z: f64| -> ibm::Result<Fluid> {
+        let mut fluid = Fluid::new(grid.clone(), bcs.clone(), params.clone())?;
+        let body = Body { shape: Shape::Sphere { radius: 4.0 }, centre: [16.1, 8.0, z], motion: Motion::Fixed };
+        fluid.set_immersed(ImmersedBoundaries::new(&grid, vec![body], ForcingParams::default())?)?;
+        Ok(fluid)
+    };
+    let e = build(3.5).err().expect("the sphere crosses the wall").to_string();
+    assert!(e.contains("may not cross"), "{e}");
+    let mut fluid = build(5.0).expect("one cell from the wall");
+    fluid.set_velocity(|a, _| if a == Axis::X { 1.0 } else { 0.0 });
+    for _ in 0..150 {
+        fluid.step().unwrap();
+    }
+    let ib = fluid.immersed().unwrap();
+    let f = ib.loads()[0].force;
+    let divergence = ibm::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid());
+    eprintln!("near-wall sphere: F = {f:?}, slip {:.3e}, divergence {divergence:.1e}", ib.max_slip);
+    assert!(f.iter().all(|v| v.is_finite()) && f[0] > 0.0);
+    assert!(divergence < 1e-12, "{divergence}");
+    assert!(ib.max_slip < 0.1, "marker slip {}", ib.max_slip);
 }

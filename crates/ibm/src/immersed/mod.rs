@@ -183,18 +183,30 @@ impl ImmersedBoundaries {
     }
 
     /// Build the cached stencils for `grid` with the given periodic axes (called by
-    /// `Fluid::set_immersed`). On a periodic axis the stencils wrap; on any other axis
-    /// every stencil node must be an unknown of the interior — the kernel may not reach a
-    /// wall, inflow or outflow face or the ghost layers, because a near-wall treatment
-    /// that keeps the kernel's moments is not implemented. A body too close to such a
-    /// boundary is refused with the distance it needs.
+    /// `Fluid::set_immersed`). On a periodic axis the stencils wrap; on any other axis the
+    /// kernel is renormalised over the field's unknowns (see `stencil`). A body crossing
+    /// a bounded face is refused.
     pub(crate) fn attach(&mut self, grid: &Grid, periodic: [bool; 3]) -> Result<()> {
         let kernel = self.params.kernel;
         let probe = Field::zeros(grid);
         let g = grid.ghost as isize;
         let mut near = false;
         let mut stencils = Vec::with_capacity(self.bodies.len());
+        let lengths = grid.lengths();
         for (b, body) in self.bodies.iter().enumerate() {
+            // A body may come close to a bounded face (the kernel is renormalised there)
+            // but not cross it.
+            let r = body.shape.radius();
+            for a in (0..3).filter(|&a| !periodic[a] && grid.n[a] > 1) {
+                let (lo, hi) = (grid.origin[a] + r, grid.origin[a] + lengths[a] - r);
+                if !(lo..=hi).contains(&body.centre[a]) {
+                    return Err(invalid(
+                        "body centre",
+                        format!("{:?} (body {b})", body.centre),
+                        format!("{lo:.4e} <= {} <= {hi:.4e} m: the body may not cross the bounded {} faces", ["x", "y", "z"][a], ["x", "y", "z"][a]),
+                    ));
+                }
+            }
             let mut per_component: [Stencils; 3] = Default::default();
             for c in Axis::ALL {
                 let st = &mut per_component[c.index()];
@@ -205,33 +217,21 @@ impl ImmersedBoundaries {
                         body.centre[2] + o[2],
                     ];
                     let before = st.offsets.len();
-                    let mut inside = true;
                     for_each_node(grid, kernel, Location::Face(c), x, periodic, |i, j, k, w| {
                         let index = [i, j, k];
                         for a in 0..3 {
-                            if grid.n[a] > 1 && (index[a] < g || index[a] >= grid.n[a] as isize - g) {
+                            if w != 0.0 && grid.n[a] > 1 && (index[a] < g || index[a] >= grid.n[a] as isize - g) {
                                 near = true;
-                            }
-                            // Faces normal to a bounded axis: index n − 1 is the boundary face.
-                            let last = grid.n[a] as isize - if c.index() == a { 2 } else { 1 };
-                            if !periodic[a] && grid.n[a] > 1 && !(0..=last).contains(&index[a]) {
-                                inside = false;
                             }
                         }
                         st.offsets.push(probe.idx(i, j, k));
                         st.weights.push(w);
                     });
-                    if !inside || st.offsets.len() == before {
-                        let clearance = body.shape.radius() + (kernel.width() as f64 / 2.0 + 1.0) * grid.h;
+                    if st.offsets.len() == before {
                         return Err(invalid(
                             "body centre",
                             format!("{:?} (body {b})", body.centre),
-                            format!(
-                                "at least R + {:.1}h = {clearance:.4e} m from every non-periodic boundary \
-                                 (the {kernel:?} kernel may not reach a boundary face; near-wall kernels \
-                                 are not implemented)",
-                                kernel.width() as f64 / 2.0 + 1.0
-                            ),
+                            "markers inside the domain",
                         ));
                     }
                     st.nodes = st.offsets.len() - before;
@@ -352,8 +352,14 @@ impl ImmersedBoundaries {
 }
 
 /// The stencil of a point for a field at `location`: first node index and weights per
-/// axis. On a periodic axis indices wrap; elsewhere the stencil must stay within the
-/// field's ghost layers (`None` otherwise).
+/// axis. On a periodic axis indices wrap. On a bounded axis the nodes that are not
+/// unknowns of the field (beyond the boundary, or on a boundary face where the normal
+/// component is prescribed) get zero weight and the remaining 1-D weights are rescaled to
+/// sum to one: the renormalised near-wall kernel, which keeps the partition of unity
+/// (interpolation of a constant and the total spread force are exact) and, because
+/// interpolation and spreading share the weights, their adjointness; the first moment is
+/// only approximate within 1.5 cells of the boundary. `None` if no node remains or the
+/// window leaves the ghost layers.
 fn stencil(
     grid: &Grid,
     kernel: Kernel,
@@ -368,17 +374,27 @@ fn stencil(
             out[a] = (0, [1.0, 0.0, 0.0, 0.0]);
             continue;
         }
-        let offset = match location {
-            Location::Face(f) if f.index() == a => 1.0,
-            _ => 0.5,
-        };
+        let normal = matches!(location, Location::Face(f) if f.index() == a);
+        let offset = if normal { 1.0 } else { 0.5 };
         let s = (x[a] - grid.origin[a]) / grid.h - offset;
-        let (first, w) = kernel.stencil(s);
+        let (first, mut w) = kernel.stencil(s);
         if !periodic[a] {
             let g = grid.ghost as isize;
             if first < -g || first + kernel.width() as isize > grid.n[a] as isize + g {
                 return None;
             }
+            // Unknowns: faces 0 ..= n − 2 of the normal component, cells 0 ..= n − 1.
+            let last = grid.n[a] as isize - if normal { 2 } else { 1 };
+            for (k, wk) in w.iter_mut().enumerate() {
+                if !(0..=last).contains(&(first + k as isize)) {
+                    *wk = 0.0;
+                }
+            }
+            let total: f64 = w.iter().sum();
+            if !(total > 1e-3) {
+                return None;
+            }
+            w.iter_mut().for_each(|wk| *wk /= total);
         }
         out[a] = (first, w);
     }
@@ -527,6 +543,36 @@ mod tests {
                     (v - (2.0 + 1.8 - 0.5 + 0.2)).abs() < 1e-12,
                     "{kernel:?} {location:?}: {v}"
                 );
+            }
+        }
+    }
+
+    /// Near a bounded face the renormalised kernel still sums to one, spreading and
+    /// interpolation stay adjoint, and no weight lands on a non-unknown node.
+    #[test]
+    fn renormalised_kernel_near_a_wall() {
+        let grid = Grid::new([10, 8, 12], 0.1).unwrap().with_ghost_layers(3).unwrap();
+        let periodic = [true, true, false];
+        for kernel in [Kernel::Roma3, Kernel::Peskin4] {
+            for location in [Location::Centre, Location::Face(Axis::X), Location::Face(Axis::Z)] {
+                for z in [0.01, 0.04, 0.07, 0.12, 1.13, 1.19] {
+                    let x = [0.43, 0.37, z];
+                    let mut sum = 0.0;
+                    for_each_node(&grid, kernel, location, x, periodic, |_, _, k, w| {
+                        sum += w;
+                        let last = if location == Location::Face(Axis::Z) { 10 } else { 11 };
+                        assert!(w == 0.0 || (0..=last).contains(&k), "{kernel:?} {location:?} z {z}: node k = {k}");
+                    })
+                    .unwrap();
+                    assert!((sum - 1.0).abs() < 1e-14, "{kernel:?} {location:?} z {z}: {sum}");
+                    let mut u = Field::zeros(&grid);
+                    u.set_interior(|i, j, k| (i + 2 * j + 3 * k) as f64 * 0.1 - 1.0);
+                    let mut spread_field = Field::zeros(&grid);
+                    spread(&grid, kernel, &mut spread_field, location, x, 1.3, 0.002, periodic).unwrap();
+                    let lhs = interpolate(&grid, kernel, &u, location, x, periodic).unwrap() * 1.3 * 0.002;
+                    let rhs = u.reduce_interior(0.0, |v, [i, j, k]| v * spread_field.at(i as isize, j as isize, k as isize), |a, b| a + b) * grid.h.powi(3);
+                    assert!((lhs - rhs).abs() < 1e-14, "{kernel:?} {location:?} z {z}: {lhs} vs {rhs}");
+                }
             }
         }
     }
