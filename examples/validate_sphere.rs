@@ -25,7 +25,7 @@ fn main() {
         ok &= e.abs() < tolerance;
         println!(
             "| {re} | {d_over_dx} | {:?} | {} | {:.4} | {reference} | {:+.2} % | {:.3} | {} | {:.0} |",
-            r.domain, r.cells, r.cd, 100.0 * e, r.wake_length, r.steps, r.wall_s
+            r.setup.domain, r.cells, r.cd, 100.0 * e, r.wake_length, r.steps, r.wall_s
         );
     }
     if !ok {

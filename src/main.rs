@@ -108,7 +108,7 @@ enum LateralArg {
 
 impl IsolatedArgs {
     fn setup(&self, body: ibm::isolated::BodyKind) -> Result<ibm::isolated::IsolatedSetup, String> {
-        use ibm::isolated::{BodyKind, DiffusionChoice, IsolatedSetup, Lateral};
+        use ibm::isolated::{BodyKind, IsolatedSetup, Lateral};
         let mut s = IsolatedSetup::new(body, self.re, self.d_over_dx);
         if let Some(d) = &self.domain {
             let wanted = if body == BodyKind::Sphere { 3 } else { 2 };
@@ -131,8 +131,8 @@ impl IsolatedArgs {
             LateralArg::Periodic => Lateral::Periodic,
         };
         s.diffusion = match self.diffusion {
-            DiffusionArg::Explicit => DiffusionChoice::Explicit,
-            DiffusionArg::CrankNicolson => DiffusionChoice::CrankNicolson,
+            DiffusionArg::Explicit => Diffusion::Explicit,
+            DiffusionArg::CrankNicolson => Diffusion::CrankNicolson,
         };
         Ok(s)
     }
@@ -151,7 +151,7 @@ fn run_isolated(args: &IsolatedArgs, body: ibm::isolated::BodyKind) -> Result<()
     emit(args.json, &r, |r| {
         format!(
             "{:?} Re = {}, D/h = {}, domain {:?} D (blockage {:.2} %): C_d = {:.4} ± {:.4}, C_l = {:.4}, St = {}, wake {:.3} D, {} ({} steps, t = {:.1} D/U, {} cells, {:.1} s)",
-            r.body, r.re, r.d_over_dx, r.domain, 100.0 * r.blockage, r.cd, r.cd_ci95, r.cl,
+            r.setup.body, r.setup.re, r.setup.d_over_dx, r.setup.domain, 100.0 * r.blockage, r.cd, r.cd_ci95, r.cl,
             r.st.map_or("-".into(), |s| format!("{s:.4}")), r.wake_length,
             if r.steady { "steady" } else { "unsteady" }, r.steps, r.time, r.cells, r.wall_s
         )

@@ -59,7 +59,8 @@ pub const CFL_LIMIT: f64 = 1.732_050_807_568_877_2;
 pub const RK3_REAL_AXIS_LIMIT: f64 = 2.5127;
 
 /// How viscous diffusion is advanced.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Diffusion {
     /// Inside the RK3 right-hand side: limited by the Fourier number.
     #[default]

@@ -56,21 +56,13 @@ pub struct IsolatedSetup {
     /// Distance from the inflow face to the body centre.
     pub upstream: f64,
     pub lateral: Lateral,
-    pub diffusion: DiffusionChoice,
+    pub diffusion: Diffusion,
     /// CFL number of the adaptive step.
     pub cfl: f64,
     pub min_time: f64,
     pub max_time: f64,
     /// Relative change of the coefficients per D/U below which the flow is steady.
     pub steady_tolerance: f64,
-}
-
-/// Diffusion scheme (serialisable mirror of [`Diffusion`]).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum DiffusionChoice {
-    Explicit,
-    CrankNicolson,
 }
 
 impl IsolatedSetup {
@@ -88,7 +80,7 @@ impl IsolatedSetup {
             domain,
             upstream,
             lateral: Lateral::FreeSlip,
-            diffusion: DiffusionChoice::Explicit,
+            diffusion: Diffusion::Explicit,
             cfl: 0.5,
             min_time: 10.0,
             max_time,
@@ -144,12 +136,9 @@ impl IsolatedSetup {
 /// Result of an isolated-body run (coefficients on ½ρU²·D²π/4, or ½ρU²·D per length).
 #[derive(Clone, Debug, Serialize)]
 pub struct IsolatedReport {
-    pub body: BodyKind,
-    pub re: f64,
-    pub d_over_dx: f64,
-    pub domain: [f64; 3],
-    pub upstream: f64,
-    pub lateral: Lateral,
+    /// The set-up (its fields appear at the top level of the JSON).
+    #[serde(flatten)]
+    pub setup: IsolatedSetup,
     pub blockage: f64,
     /// Drag coefficient (mean over the averaging window when unsteady).
     pub cd: f64,
@@ -244,10 +233,7 @@ impl IsolatedBody {
             density: 1.0,
             viscosity: 1.0 / setup.re,
             advection: true,
-            diffusion: match setup.diffusion {
-                DiffusionChoice::Explicit => Diffusion::Explicit,
-                DiffusionChoice::CrankNicolson => Diffusion::CrankNicolson,
-            },
+            diffusion: setup.diffusion,
             time_step: TimeStepControl::Adaptive {
                 cfl: setup.cfl,
                 fourier: 0.15,
@@ -358,12 +344,7 @@ impl IsolatedBody {
         };
         let ib = self.fluid.immersed().expect("set at construction");
         Ok(IsolatedReport {
-            body: self.setup.body,
-            re: self.setup.re,
-            d_over_dx: self.setup.d_over_dx,
-            domain: self.setup.domain,
-            upstream: self.setup.upstream,
-            lateral: self.setup.lateral,
+            setup: self.setup.clone(),
             blockage: self.setup.blockage(),
             cd,
             cd_ci95,

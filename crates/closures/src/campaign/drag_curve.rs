@@ -101,27 +101,27 @@ impl DragCurvePoint {
         let correlations = CORRELATIONS
             .iter()
             .map(|name| {
-                let v = drag_model(name)?.evaluate(r.re, 0.0)?;
+                let v = drag_model(name)?.evaluate(r.setup.re, 0.0)?;
                 Ok((name.to_string(), v.cd.expect("single-particle laws define C_d")))
             })
             .collect::<Result<_>>()?;
         Ok(DragCurvePoint {
-            re: r.re,
+            re: r.setup.re,
             cd: r.cd,
             cd_ci95: r.cd_ci95,
             cl: r.cl,
             st: r.st,
             wake_length: r.wake_length,
             steady: r.steady,
-            d_over_dx: r.d_over_dx,
-            domain: r.domain,
+            d_over_dx: r.setup.d_over_dx,
+            domain: r.setup.domain,
             blockage: r.blockage,
             steps: r.steps,
             cells: r.cells,
             wall_s: r.wall_s,
             marker_slip_max: r.marker_slip_max,
             correlations,
-            reference: fornberg(r.re),
+            reference: fornberg(r.setup.re),
         })
     }
 
