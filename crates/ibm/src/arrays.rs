@@ -108,8 +108,12 @@ pub struct PeriodicArrayReport {
     pub torque_per_particle: [f64; 3],
     /// Component of the mean force normal to the mean slip (x).
     pub lift_per_particle: [f64; 3],
-    /// Largest marker slip before the last forcing pass, relative to U_s.
+    /// Marker slip of the projected end-of-step velocity, max and RMS over the markers,
+    /// relative to U_s (direct forcing in a fractional step leaves an O(Δt) slip).
     pub marker_slip_max: f64,
+    pub marker_slip_rms: f64,
+    /// Largest slip left before the last forcing pass (the forcing iteration's residual) / U_s.
+    pub forcing_residual_max: f64,
     /// max|∇·u| h / max|u| at the end.
     pub divergence: f64,
     /// Last time step (s).
@@ -371,7 +375,9 @@ pub fn periodic_array(
         force_per_particle: force,
         torque_per_particle: torque,
         lift_per_particle: [0.0, force[1], force[2]],
-        marker_slip_max: ib.max_slip / u_s,
+        marker_slip_max: ib.slip_after_projection.max / u_s,
+        marker_slip_rms: ib.slip_after_projection.rms / u_s,
+        forcing_residual_max: ib.max_slip / u_s,
         divergence: crate::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid()),
         dt,
         residual,

@@ -411,7 +411,7 @@ impl Fluid {
         self.steps += 1;
         self.timings.steps += 1;
         if let Some(ib) = &mut self.immersed {
-            ib.finish_step();
+            ib.finish_step(&self.velocity, self.components);
         }
         Ok(StepInfo {
             step: self.steps,

@@ -163,8 +163,11 @@ pub struct IsolatedReport {
     pub steps: u64,
     pub cells: usize,
     pub grid: [usize; 3],
-    /// Largest marker slip before the last forcing pass / U.
+    /// Marker slip of the projected end-of-step velocity / U: max and RMS over the
+    /// markers; and the largest slip left before the last forcing pass.
     pub marker_slip_max: f64,
+    pub marker_slip_rms: f64,
+    pub forcing_residual_max: f64,
     /// max|∇·u| h / max|u|.
     pub divergence: f64,
     pub dt: f64,
@@ -360,7 +363,9 @@ impl IsolatedBody {
             steps: record.len() as u64,
             cells: self.fluid.grid().cells(),
             grid: self.fluid.grid().n,
-            marker_slip_max: ib.max_slip,
+            marker_slip_max: ib.slip_after_projection.max,
+            marker_slip_rms: ib.slip_after_projection.rms,
+            forcing_residual_max: ib.max_slip,
             divergence: diagnostics::scaled_divergence(self.fluid.velocity(), self.fluid.grid()),
             dt,
             wall_s: start.elapsed().as_secs_f64(),

@@ -51,6 +51,13 @@ pub struct BodyLoads {
     pub torque: [f64; 3],
 }
 
+/// Marker slip |U_body − I u| of a velocity field over every marker and component (m/s).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Slip {
+    pub max: f64,
+    pub rms: f64,
+}
+
 /// Cached stencils of one body and one velocity component.
 #[derive(Clone, Debug, Default)]
 struct Stencils {
@@ -88,8 +95,12 @@ pub struct ImmersedBoundaries {
     scratch: Vec<Vec<[f64; 3]>>,
     /// Per body, per component: for every marker, `nodes` flat field offsets and weights.
     stencils: Vec<[Stencils; 3]>,
-    /// Largest |U_body − U| at the markers before the last forcing pass (m/s).
+    /// Largest |U_body − U| at the markers before the last forcing pass of the last
+    /// stage (m/s): what the correction passes leave of the forcing problem.
     pub max_slip: f64,
+    /// Slip of the end-of-step velocity, i.e. after the projection, which undoes part of
+    /// the forcing: O(Δt) for direct forcing in a fractional step (m/s).
+    pub slip_after_projection: Slip,
     /// Whether some stencil node lies within the ghost width of a domain face, so that
     /// the ghost values derived from the forced field must be refreshed after forcing.
     near_boundary: bool,
@@ -177,6 +188,7 @@ impl ImmersedBoundaries {
             scratch,
             stencils: Vec::new(),
             max_slip: 0.0,
+            slip_after_projection: Slip::default(),
             near_boundary: false,
             cell_volume: grid.h.powi(3),
         })
@@ -342,8 +354,40 @@ impl ImmersedBoundaries {
         Ok(())
     }
 
-    /// Close the step: publish the step-averaged loads.
-    pub(crate) fn finish_step(&mut self) {
+    /// Slip of `velocity` at the markers (parallel over bodies and markers).
+    pub fn slip(&self, velocity: &[Field; 3], components: usize) -> Slip {
+        use rayon::prelude::*;
+        let fields = [velocity[0].data(), velocity[1].data(), velocity[2].data()];
+        let (max, sum, count) = self
+            .bodies
+            .par_iter()
+            .zip(self.markers.par_iter())
+            .zip(self.stencils.par_iter())
+            .map(|((body, set), stencils)| {
+                set.offsets
+                    .par_iter()
+                    .enumerate()
+                    .with_min_len(64)
+                    .map(|(m, o)| {
+                        let target = body.velocity_at([body.centre[0] + o[0], body.centre[1] + o[1], body.centre[2] + o[2]]);
+                        let (mut max, mut sum) = (0.0f64, 0.0);
+                        for c in 0..components {
+                            let d = (target[c] - stencils[c].interpolate(fields[c], m)).abs();
+                            max = max.max(d);
+                            sum += d * d;
+                        }
+                        (max, sum, components)
+                    })
+                    .reduce(|| (0.0, 0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2))
+            })
+            .reduce(|| (0.0, 0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2));
+        Slip { max, rms: (sum / count.max(1) as f64).sqrt() }
+    }
+
+    /// Close the step: publish the step-averaged loads and the slip of the projected
+    /// end-of-step velocity.
+    pub(crate) fn finish_step(&mut self, velocity: &[Field; 3], components: usize) {
+        self.slip_after_projection = self.slip(velocity, components);
         self.loads = std::mem::replace(
             &mut self.accumulating,
             vec![BodyLoads::default(); self.bodies.len()],
