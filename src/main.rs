@@ -27,10 +27,10 @@ struct IsolatedArgs {
     /// Cells per diameter.
     #[arg(long, default_value_t = 16.0)]
     d_over_dx: f64,
-    /// Domain extents in diameters, LX,LY[,LZ] (default sphere 15,10,10; cylinder 60,40).
+    /// Domain extents in diameters, LX,LY[,LZ] (default sphere 15,10,10; cylinder 120,80).
     #[arg(long, value_delimiter = ',')]
     domain: Option<Vec<f64>>,
-    /// Inflow face to body centre, in diameters (default sphere 5, cylinder 20).
+    /// Inflow face to body centre, in diameters (default sphere 5, cylinder 40).
     #[arg(long)]
     upstream: Option<f64>,
     #[arg(long, value_enum, default_value_t = LateralArg::FreeSlip)]

@@ -15,14 +15,18 @@ fn floats(t: &toml::Value, key: &str) -> Vec<f64> {
     t[key].as_array().unwrap().iter().map(|v| v.as_float().unwrap()).collect()
 }
 
-/// Steady 2-D cylinder at Re 20 and 40, D/h = 8, default domain: C_d within 3 % of
-/// Dennis & Chang, and the recirculation length within the documented band.
+/// Steady 2-D cylinder at Re 20 and 40, D/h = 8, in the compact 60 × 40 D domain (the
+/// default 120 × 80 D costs four times as much): C_d within 3 % of Dennis & Chang, and the
+/// recirculation length within the documented band.
 #[test]
 fn steady_cylinder_matches_dennis_chang() {
     let table = reference();
     let r = &table["cylinder"];
     for (i, re) in floats(r, "re").into_iter().enumerate() {
-        let report = IsolatedBody::new(IsolatedSetup::new(BodyKind::Cylinder, re, 8.0))
+        let mut setup = IsolatedSetup::new(BodyKind::Cylinder, re, 8.0);
+        setup.domain = [60.0, 40.0, 0.0];
+        setup.upstream = 20.0;
+        let report = IsolatedBody::new(setup)
             .unwrap()
             .run(|_, _| {})
             .unwrap();

@@ -66,12 +66,14 @@ pub struct IsolatedSetup {
 }
 
 impl IsolatedSetup {
-    /// The default domain: sphere 15 × 10 × 10 D (5 D upstream), cylinder 60 × 40 D
-    /// (20 D upstream); see the README for the blockage study behind these sizes.
+    /// The default domain: sphere 15 × 10 × 10 D (5 D upstream), cylinder 120 × 80 D
+    /// (40 D upstream); see the README for the blockage study behind these sizes (with
+    /// free-slip sides a 2-D cylinder at Re 20 still feels a 40 D width: 60 × 40 D gives
+    /// a C_d 2 % above 120 × 80 D).
     pub fn new(body: BodyKind, re: f64, d_over_dx: f64) -> Self {
         let (domain, upstream, max_time) = match body {
             BodyKind::Sphere => ([15.0, 10.0, 10.0], 5.0, 150.0),
-            BodyKind::Cylinder => ([60.0, 40.0, 0.0], 20.0, 300.0),
+            BodyKind::Cylinder => ([120.0, 80.0, 0.0], 40.0, 300.0),
         };
         IsolatedSetup {
             body,
