@@ -156,3 +156,49 @@ fn positions_file_reproduces_the_generated_random_array() {
     let e = periodic_array(read_positions(&path).unwrap(), phi, 10.0, 6.0).err().unwrap().to_string();
     assert!(e.contains("outside the periodic cube"), "{e}");
 }
+
+/// Translating bodies (markers moving over the grid, stencils rebuilt every stage):
+/// Galilean invariance. A fixed SC sphere in a stream held at U (frame A) and the same
+/// sphere translating at −U through fluid whose bulk is held at 0, started from A's
+/// field minus U (frame B), feel the same drag: B averaged while the sphere crosses two
+/// cells (sampling its sub-cell positions) within 1.5 % of A.
+#[test]
+fn translating_sphere_is_galilean_invariant() {
+    use ibm::body::{Body, Motion, Shape};
+    use ibm::immersed::{ForcingParams, ImmersedBoundaries};
+    use ibm::{Axis, BoundaryConditions, Fluid, FluidParams, Grid, MeanFlowControl, TimeStepControl};
+    let grid = Grid::new([16, 16, 16], 1.0).unwrap();
+    let flow = |bulk: f64| FluidParams {
+        viscosity: 0.8, // Re = U D / ν = 10
+        mean_flow: Some(MeanFlowControl { axis: Axis::X, bulk_velocity: bulk }),
+        time_step: TimeStepControl::Adaptive { cfl: 0.5, fourier: 0.15, max_dt: f64::INFINITY },
+        ..Default::default()
+    };
+    let sphere = |motion| Body { shape: Shape::Sphere { radius: 4.0 }, centre: [8.13, 7.93, 8.05], motion };
+    let mut a = Fluid::new(grid.clone(), BoundaryConditions::periodic(), flow(1.0)).unwrap();
+    a.set_immersed(ImmersedBoundaries::new(&grid, vec![sphere(Motion::Fixed)], ForcingParams::default()).unwrap()).unwrap();
+    a.set_velocity(|c, _| if c == Axis::X { 1.0 } else { 0.0 });
+    for _ in 0..600 {
+        a.step().unwrap();
+    }
+    let drag_a = a.immersed().unwrap().loads()[0].force[0];
+    let mut b = Fluid::new(grid.clone(), BoundaryConditions::periodic(), flow(0.0)).unwrap();
+    let moving = sphere(Motion::Translating { velocity: [-1.0, 0.0, 0.0] });
+    b.set_immersed(ImmersedBoundaries::new(&grid, vec![moving], ForcingParams::default()).unwrap()).unwrap();
+    let mut shifted = a.velocity().clone();
+    shifted[0].data_mut().iter_mut().for_each(|v| *v -= 1.0);
+    b.set_velocity_fields(&shifted);
+    let (mut impulse, mut time) = (0.0, 0.0);
+    while b.time() < 2.0 {
+        let dt = b.step().unwrap().dt;
+        if b.time() > 0.2 {
+            impulse += b.immersed().unwrap().loads()[0].force[0] * dt;
+            time += dt;
+        }
+    }
+    let drag_b = impulse / time;
+    let centre = b.immersed().unwrap().bodies()[0].centre;
+    eprintln!("fixed {drag_a:.5}, translating {drag_b:.5} ({:+.2} %), centre now {centre:?}", 100.0 * (drag_b / drag_a - 1.0));
+    assert!((centre[0] - (8.13 - b.time())).abs() < 1e-9, "the body moved with V");
+    assert!((drag_b / drag_a - 1.0).abs() < 0.015, "{drag_b} vs {drag_a}");
+}

@@ -15,14 +15,20 @@ impl Shape {
     }
 }
 
-/// Prescribed motion that keeps the body in place (its markers fixed on the grid).
-/// Translating and free bodies (which move their markers) come with the coupled DEM.
+/// Prescribed kinematics. Fixed and rotating bodies keep their markers fixed on the grid
+/// (stencils cached once); a translating body moves them, and its stencils are rebuilt
+/// every stage. Free bodies come with the coupled DEM.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Motion {
     Fixed,
     /// Rotation about the centre at angular velocity ω (rad/s).
     Rotating {
         angular_velocity: [f64; 3],
+    },
+    /// Translation at constant velocity V (m/s): centre(t) = centre(0) + V t, wrapped on
+    /// periodic axes.
+    Translating {
+        velocity: [f64; 3],
     },
 }
 
@@ -39,6 +45,7 @@ impl Body {
     pub fn velocity_at(&self, x: [f64; 3]) -> [f64; 3] {
         match self.motion {
             Motion::Fixed => [0.0; 3],
+            Motion::Translating { velocity } => velocity,
             Motion::Rotating {
                 angular_velocity: w,
             } => {

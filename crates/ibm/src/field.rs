@@ -14,6 +14,19 @@ pub struct Field {
     stride: [usize; 3],
 }
 
+/// Offset of (i, j, k) in the storage of a field with these strides and ghost layers.
+#[inline(always)]
+fn flat_offset(stride: [usize; 3], ghost: usize, [i, j, k]: [isize; 3]) -> usize {
+    let g = ghost as isize;
+    ((i + g) + (j + g) * stride[1] as isize + (k + g) * stride[2] as isize) as usize
+}
+
+/// Storage offset of (i, j, k) in any field on `grid` (without allocating one).
+pub fn offset_on(grid: &Grid, index: [isize; 3]) -> usize {
+    let ext = grid.n.map(|n| n + 2 * grid.ghost);
+    flat_offset([1, ext[0], ext[0] * ext[1]], grid.ghost, index)
+}
+
 impl Field {
     pub fn zeros(grid: &Grid) -> Self {
         let g = grid.ghost;
@@ -54,7 +67,7 @@ impl Field {
             k >= -g && k < self.n[2] as isize + g,
             "k = {k} out of range"
         );
-        ((i + g) + (j + g) * self.stride[1] as isize + (k + g) * self.stride[2] as isize) as usize
+        flat_offset(self.stride, self.ghost, [i, j, k])
     }
 
     #[inline(always)]

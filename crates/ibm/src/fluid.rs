@@ -404,8 +404,10 @@ impl Fluid {
     pub fn step(&mut self) -> Result<StepInfo> {
         let (dt, cfl) = self.choose_time_step()?;
         let mut rhs_mean: f64 = 0.0;
+        let mut stage_end = self.time;
         for rk in &RK3 {
-            rhs_mean = rhs_mean.max(self.substep(rk, dt)?.abs());
+            stage_end += 2.0 * rk.alpha * dt;
+            rhs_mean = rhs_mean.max(self.substep(rk, dt, stage_end)?.abs());
         }
         self.time += dt;
         self.steps += 1;
@@ -440,8 +442,9 @@ impl Fluid {
         Ok(info)
     }
 
-    /// One RK3 stage; returns the mean removed from the pressure right-hand side.
-    fn substep(&mut self, rk: &RkStage, dt: f64) -> Result<f64> {
+    /// One RK3 stage ending at time `stage_end` (s); returns the mean removed from the
+    /// pressure right-hand side.
+    fn substep(&mut self, rk: &RkStage, dt: f64, stage_end: f64) -> Result<f64> {
         let stage_dt = 2.0 * rk.alpha * dt;
         let mut clock = Clock::start();
         self.predict_velocity(rk, dt);
@@ -454,7 +457,9 @@ impl Fluid {
             self.fill_star_ghosts();
             clock.lap(&mut self.timings.helmholtz);
         }
-        if let Some(ib) = &self.immersed {
+        if let Some(ib) = &mut self.immersed {
+            // Moving markers sit where the body is when u* is reached, at the stage's end.
+            ib.move_to(stage_end)?;
             let refresh = ib.near_boundary();
             self.force_immersed_bodies(stage_dt, 2.0 * rk.alpha)?;
             if refresh {

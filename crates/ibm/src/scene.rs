@@ -38,7 +38,8 @@
 //! shape = "sphere"            # or "cylinder" (2-D)
 //! radius = 0.5
 //! centre = [4.0, 3.0, 3.0]
-//! angular_velocity = [0.0, 0.0, 0.0]    # optional: a rotating body
+//! angular_velocity = [0.0, 0.0, 0.0]    # optional: a rotating body, or
+//! # velocity = [0.5, 0.0, 0.0]          # a body translating at constant velocity
 //!
 //! # bodies_file = "positions.csv"       # x,y,z,radius rows (header line), spheres
 //!
@@ -242,7 +243,10 @@ pub struct BodySpec {
     pub shape: ShapeSpec,
     pub radius: f64,
     pub centre: [f64; 3],
+    /// Rotation in place (rad/s) ...
     pub angular_velocity: Option<[f64; 3]>,
+    /// ... or translation at constant velocity (m/s); not both.
+    pub velocity: Option<[f64; 3]>,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -363,21 +367,30 @@ impl Scene {
     }
 
     fn bodies(&self) -> Result<Vec<Body>> {
-        let mut bodies: Vec<Body> = self
-            .bodies
-            .iter()
-            .map(|b| Body {
+        let mut bodies = Vec::with_capacity(self.bodies.len());
+        for (i, b) in self.bodies.iter().enumerate() {
+            let nonzero = |v: Option<[f64; 3]>| v.filter(|v| *v != [0.0; 3]);
+            let motion = match (nonzero(b.angular_velocity), nonzero(b.velocity)) {
+                (None, None) => Motion::Fixed,
+                (Some(w), None) => Motion::Rotating { angular_velocity: w },
+                (None, Some(v)) => Motion::Translating { velocity: v },
+                (Some(_), Some(_)) => {
+                    return Err(invalid(
+                        "bodies",
+                        format!("body {i} with both angular_velocity and velocity"),
+                        "one prescribed motion per body: rotation in place or translation",
+                    ))
+                }
+            };
+            bodies.push(Body {
                 shape: match b.shape {
                     ShapeSpec::Sphere => Shape::Sphere { radius: b.radius },
                     ShapeSpec::Cylinder => Shape::Cylinder { radius: b.radius },
                 },
                 centre: b.centre,
-                motion: match b.angular_velocity {
-                    Some(w) if w != [0.0; 3] => Motion::Rotating { angular_velocity: w },
-                    _ => Motion::Fixed,
-                },
-            })
-            .collect();
+                motion,
+            });
+        }
         if let Some(path) = &self.bodies_file {
             bodies.extend(read_positions(path)?);
         }

@@ -15,7 +15,7 @@
 pub mod kernel;
 pub mod markers;
 
-use crate::body::{Body, Shape};
+use crate::body::{Body, Motion, Shape};
 use crate::error::{invalid, Result};
 use crate::field::Field;
 use crate::grid::{Axis, Grid, Location};
@@ -106,6 +106,10 @@ pub struct ImmersedBoundaries {
     near_boundary: bool,
     /// h³ (m³).
     cell_volume: f64,
+    /// The grid and periodic axes the stencils were built for (set by `attach`).
+    layout: Option<(Grid, [bool; 3])>,
+    /// Centres at t = 0 (translating bodies move from there).
+    initial_centres: Vec<[f64; 3]>,
 }
 
 impl ImmersedBoundaries {
@@ -179,6 +183,7 @@ impl ImmersedBoundaries {
             .iter()
             .map(|m| vec![[0.0; 3]; m.offsets.len()])
             .collect();
+        let initial_centres = bodies.iter().map(|b| b.centre).collect();
         Ok(ImmersedBoundaries {
             params,
             bodies,
@@ -191,6 +196,8 @@ impl ImmersedBoundaries {
             slip_after_projection: Slip::default(),
             near_boundary: false,
             cell_volume: grid.h.powi(3),
+            layout: None,
+            initial_centres,
         })
     }
 
@@ -199,61 +206,95 @@ impl ImmersedBoundaries {
     /// kernel is renormalised over the field's unknowns (see `stencil`). A body crossing
     /// a bounded face is refused.
     pub(crate) fn attach(&mut self, grid: &Grid, periodic: [bool; 3]) -> Result<()> {
-        let kernel = self.params.kernel;
-        let probe = Field::zeros(grid);
-        let g = grid.ghost as isize;
-        let mut near = false;
         let mut stencils = Vec::with_capacity(self.bodies.len());
-        let lengths = grid.lengths();
-        for (b, body) in self.bodies.iter().enumerate() {
-            // A body may come close to a bounded face (the kernel is renormalised there)
-            // but not cross it.
-            let r = body.shape.radius();
-            for a in (0..3).filter(|&a| !periodic[a] && grid.n[a] > 1) {
-                let (lo, hi) = (grid.origin[a] + r, grid.origin[a] + lengths[a] - r);
-                if !(lo..=hi).contains(&body.centre[a]) {
-                    return Err(invalid(
-                        "body centre",
-                        format!("{:?} (body {b})", body.centre),
-                        format!("{lo:.4e} <= {} <= {hi:.4e} m: the body may not cross the bounded {} faces", ["x", "y", "z"][a], ["x", "y", "z"][a]),
-                    ));
-                }
-            }
-            let mut per_component: [Stencils; 3] = Default::default();
-            for c in Axis::ALL {
-                let st = &mut per_component[c.index()];
-                for o in &self.markers[b].offsets {
-                    let x = [
-                        body.centre[0] + o[0],
-                        body.centre[1] + o[1],
-                        body.centre[2] + o[2],
-                    ];
-                    let before = st.offsets.len();
-                    for_each_node(grid, kernel, Location::Face(c), x, periodic, |i, j, k, w| {
-                        let index = [i, j, k];
-                        for a in 0..3 {
-                            if w != 0.0 && grid.n[a] > 1 && (index[a] < g || index[a] >= grid.n[a] as isize - g) {
-                                near = true;
-                            }
-                        }
-                        st.offsets.push(probe.idx(i, j, k));
-                        st.weights.push(w);
-                    });
-                    if st.offsets.len() == before {
-                        return Err(invalid(
-                            "body centre",
-                            format!("{:?} (body {b})", body.centre),
-                            "markers inside the domain",
-                        ));
-                    }
-                    st.nodes = st.offsets.len() - before;
-                }
-            }
-            stencils.push(per_component);
+        let mut near = false;
+        for b in 0..self.bodies.len() {
+            let (st, body_near) = self.body_stencils(grid, periodic, b)?;
+            stencils.push(st);
+            near |= body_near;
         }
         self.stencils = stencils;
         self.near_boundary = near;
+        self.layout = Some((grid.clone(), periodic));
         Ok(())
+    }
+
+    /// Stencils of body `b` at its current centre, and whether any reaches a boundary layer.
+    fn body_stencils(&self, grid: &Grid, periodic: [bool; 3], b: usize) -> Result<([Stencils; 3], bool)> {
+        let kernel = self.params.kernel;
+        let g = grid.ghost as isize;
+        let lengths = grid.lengths();
+        let body = &self.bodies[b];
+        // A body may come close to a bounded face (the kernel is renormalised there) but
+        // not cross it.
+        let r = body.shape.radius();
+        for a in (0..3).filter(|&a| !periodic[a] && grid.n[a] > 1) {
+            let (lo, hi) = (grid.origin[a] + r, grid.origin[a] + lengths[a] - r);
+            if !(lo..=hi).contains(&body.centre[a]) {
+                return Err(invalid(
+                    "body centre",
+                    format!("{:?} (body {b})", body.centre),
+                    format!("{lo:.4e} <= {} <= {hi:.4e} m: the body may not cross the bounded {} faces", ["x", "y", "z"][a], ["x", "y", "z"][a]),
+                ));
+            }
+        }
+        let mut near = false;
+        let mut per_component: [Stencils; 3] = Default::default();
+        for c in Axis::ALL {
+            let st = &mut per_component[c.index()];
+            for o in &self.markers[b].offsets {
+                let x = [body.centre[0] + o[0], body.centre[1] + o[1], body.centre[2] + o[2]];
+                let before = st.offsets.len();
+                for_each_node(grid, kernel, Location::Face(c), x, periodic, |i, j, k, w| {
+                    let index = [i, j, k];
+                    for a in 0..3 {
+                        if w != 0.0 && grid.n[a] > 1 && (index[a] < g || index[a] >= grid.n[a] as isize - g) {
+                            near = true;
+                        }
+                    }
+                    st.offsets.push(crate::field::offset_on(grid, [i, j, k]));
+                    st.weights.push(w);
+                });
+                if st.offsets.len() == before {
+                    return Err(invalid("body centre", format!("{:?} (body {b})", body.centre), "markers inside the domain"));
+                }
+                st.nodes = st.offsets.len() - before;
+            }
+        }
+        Ok((per_component, near))
+    }
+
+    /// Move translating bodies to their position at `time` (s) — centre₀ + V t, wrapped on
+    /// periodic axes — and rebuild their stencils. Fixed and rotating bodies keep theirs.
+    pub(crate) fn move_to(&mut self, time: f64) -> Result<()> {
+        if !self.has_moving_bodies() {
+            return Ok(());
+        }
+        let Some((grid, periodic)) = self.layout.clone() else { return Ok(()) };
+        let lengths = grid.lengths();
+        let mut near = false;
+        for b in 0..self.bodies.len() {
+            if let Motion::Translating { velocity } = self.bodies[b].motion {
+                for a in 0..3 {
+                    let mut x = self.initial_centres[b][a] + velocity[a] * time;
+                    if periodic[a] && grid.n[a] > 1 {
+                        x = grid.origin[a] + (x - grid.origin[a]).rem_euclid(lengths[a]);
+                    }
+                    self.bodies[b].centre[a] = x;
+                }
+                let (st, body_near) = self.body_stencils(&grid, periodic, b)?;
+                self.stencils[b] = st;
+                near |= body_near;
+            }
+        }
+        // A moving body may reach the boundary layers at any stage: refresh ghosts then.
+        self.near_boundary |= near;
+        Ok(())
+    }
+
+    /// Whether any body moves its markers over the grid.
+    fn has_moving_bodies(&self) -> bool {
+        self.bodies.iter().any(|b| matches!(b.motion, Motion::Translating { .. }))
     }
 
     /// Whether forcing changes values that ghost layers are derived from (see `attach`).
