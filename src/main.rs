@@ -64,6 +64,10 @@ enum CalibrateCommand {
         /// Domain LX,LY,LZ in diameters (default 15,10,10; --quick 12,8,8).
         #[arg(long, value_delimiter = ',')]
         domain: Option<Vec<f64>>,
+        /// Per point, the coarsest D/h (8 ... 32) whose estimated C_d error is below E,
+        /// from pilot runs at D/h 6 and 8 and the order measured for arrays (replaces --d-over-dx).
+        #[arg(long)]
+        target_error: Option<f64>,
         #[arg(long)]
         out: std::path::PathBuf,
         #[arg(long)]
@@ -650,13 +654,19 @@ fn run_calibrate(command: CalibrateCommand) -> Result<(), Box<dyn std::error::Er
                 s + &format!("files in {}", params.out.display())
             });
         }
-        CalibrateCommand::DragCurve { re, d_over_dx, quick, domain, out, json } => {
+        CalibrateCommand::DragCurve { re, d_over_dx, quick, domain, target_error, out, json } => {
             let mut params = if quick { drag_curve::DragCurveParams::quick(out) } else { drag_curve::DragCurveParams::full(out) };
             if let Some(re) = re {
                 params.re = re;
             }
             if let Some(d) = d_over_dx {
                 params.d_over_dx = d;
+            }
+            if let Some(e) = target_error {
+                if !(e > 0.0 && e < 1.0) {
+                    return Err(format!("--target-error {e}: a relative error in (0, 1)").into());
+                }
+                params.target_error = Some(e);
             }
             if let Some(d) = domain {
                 if d.len() != 3 {

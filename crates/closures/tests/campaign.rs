@@ -20,6 +20,7 @@ fn miniature_drag_curve_campaign_writes_its_files_and_resumes() {
         domain: [10.0, 6.0, 6.0],
         upstream: 3.0,
         max_time: 30.0,
+        target_error: None,
         out: out.clone(),
     };
     let points = drag_curve::run(&params, |_| {}).unwrap();
@@ -136,4 +137,17 @@ fn miniature_sc_array_sweep_writes_its_files() {
     for file in ["runs.json", "results.csv", "results.json", "arrays.svg", "report.md"] {
         assert!(out.join(file).exists(), "{file}");
     }
+}
+
+/// `--target-error`: for C_d = C_d∞ (1 + 2 (D/h)^-2.3) the estimate from the pilot
+/// resolutions recovers the error model exactly and picks the coarsest candidate below
+/// the target; the bracket (order ± 0.3) contains the estimate.
+#[test]
+fn resolution_estimate_recovers_a_known_error_model() {
+    use closures::campaign::drag_curve::estimate_resolution;
+    let cd = |n: f64| 1.7 * (1.0 + 2.0 * n.powf(-2.3));
+    let (n, estimate, range) = estimate_resolution([cd(6.0), cd(8.0)], 0.01);
+    assert_eq!(n, 12.0, "2·10^-2.3 = 0.01002 misses 1 %, 2·12^-2.3 = 0.0065 meets it");
+    assert!((estimate - 2.0 * 12f64.powf(-2.3)).abs() < 1e-12, "{estimate}");
+    assert!(range[0] <= estimate && estimate <= range[1], "{range:?}");
 }

@@ -32,7 +32,38 @@ pub struct DragCurveParams {
     pub upstream: f64,
     /// Longest simulated time per point (D/U) before it is declared unsteady.
     pub max_time: f64,
+    /// Choose each point's D/h as the coarsest whose estimated discretisation error of
+    /// C_d is below this fraction (see [`estimate_resolution`]); `d_over_dx` is then unused.
+    pub target_error: Option<f64>,
     pub out: PathBuf,
+}
+
+/// Observed order of the diffuse-interface error and its spread, from the SC-array
+/// convergence study (README: 2.3 for c = 0.064 and 0.216, 2.4 and 2.7 for c = 0.125).
+pub const OBSERVED_ORDER: (f64, f64) = (2.3, 0.3);
+
+/// Pilot resolutions of `--target-error` and the resolutions it may choose.
+pub const PILOT_D_OVER_DX: [f64; 2] = [6.0, 8.0];
+pub const CANDIDATE_D_OVER_DX: [f64; 8] = [8.0, 10.0, 12.0, 16.0, 20.0, 24.0, 28.0, 32.0];
+
+/// The coarsest candidate D/h whose estimated relative C_d error is below `target`,
+/// from C_d at the two pilot resolutions and the observed order p: Richardson's
+/// C_d∞ = C_d(8) + (C_d(8) − C_d(6)) / ((8/6)^p − 1), then e(n) = |C_d(8)/C_d∞ − 1| (8/n)^p.
+/// Returns (D/h, estimate at p, [estimate at p + δp, estimate at p − δp]) — the bracket
+/// is the estimate's uncertainty from the order's spread; the finest candidate if none
+/// meets the target.
+pub fn estimate_resolution(cd_pilots: [f64; 2], target: f64) -> (f64, f64, [f64; 2]) {
+    let [n1, n2] = PILOT_D_OVER_DX;
+    let error_at = |n: f64, p: f64| {
+        let limit = cd_pilots[1] + (cd_pilots[1] - cd_pilots[0]) / ((n2 / n1).powf(p) - 1.0);
+        (cd_pilots[1] / limit - 1.0).abs() * (n2 / n).powf(p)
+    };
+    let (p, dp) = OBSERVED_ORDER;
+    let n = CANDIDATE_D_OVER_DX
+        .into_iter()
+        .find(|&n| error_at(n, p) < target)
+        .unwrap_or(CANDIDATE_D_OVER_DX[CANDIDATE_D_OVER_DX.len() - 1]);
+    (n, error_at(n, p), [error_at(n, p + dp), error_at(n, p - dp)])
 }
 
 impl DragCurveParams {
@@ -45,6 +76,7 @@ impl DragCurveParams {
             domain: s.domain,
             upstream: s.upstream,
             max_time: s.max_time,
+            target_error: None,
             out,
         }
     }
@@ -60,12 +92,13 @@ impl DragCurveParams {
             domain: [12.0, 8.0, 8.0],
             upstream: 4.0,
             max_time: 60.0,
+            target_error: None,
             out,
         }
     }
 
-    fn setup(&self, re: f64) -> IsolatedSetup {
-        let mut s = IsolatedSetup::new(BodyKind::Sphere, re, self.d_over_dx);
+    fn setup(&self, re: f64, d_over_dx: f64) -> IsolatedSetup {
+        let mut s = IsolatedSetup::new(BodyKind::Sphere, re, d_over_dx);
         s.domain = self.domain;
         s.upstream = self.upstream;
         s.max_time = self.max_time;
@@ -94,6 +127,16 @@ pub struct DragCurvePoint {
     pub correlations: Vec<(String, f64)>,
     /// Fornberg's C_d where tabulated.
     pub reference: Option<f64>,
+    /// `--target-error` runs: the target, C_d at the pilot resolutions, and the estimated
+    /// relative discretisation error at the chosen D/h with its bracket.
+    #[serde(default)]
+    pub target_error: Option<f64>,
+    #[serde(default)]
+    pub pilot_cd: Option<[f64; 2]>,
+    #[serde(default)]
+    pub estimated_error: Option<f64>,
+    #[serde(default)]
+    pub estimated_error_range: Option<[f64; 2]>,
 }
 
 impl DragCurvePoint {
@@ -122,6 +165,10 @@ impl DragCurvePoint {
             marker_slip_max: r.marker_slip_max,
             correlations,
             reference: fornberg(r.setup.re),
+            target_error: None,
+            pilot_cd: None,
+            estimated_error: None,
+            estimated_error_range: None,
         })
     }
 
@@ -131,7 +178,11 @@ impl DragCurvePoint {
     }
 
     fn same_case(&self, params: &DragCurveParams, re: f64) -> bool {
-        self.re == re && self.d_over_dx == params.d_over_dx && self.domain == params.domain
+        let resolution = match params.target_error {
+            Some(_) => self.target_error == params.target_error,
+            None => self.target_error.is_none() && self.d_over_dx == params.d_over_dx,
+        };
+        self.re == re && self.domain == params.domain && resolution
     }
 }
 
@@ -159,21 +210,45 @@ pub fn run(params: &DragCurveParams, mut progress: impl FnMut(Progress)) -> Resu
             previous = None;
             continue;
         }
-        let mut setup = params.setup(re);
-        if previous.is_some() {
-            // A converged neighbouring field needs less settling time than a cold start.
-            setup.min_time = setup.min_time.min(4.0);
-        }
-        let mut run = IsolatedBody::new(setup).map_err(|e| Error::Report(e.to_string()))?;
-        if let Some(v) = &previous {
-            run.set_initial_velocity(v).map_err(|e| Error::Report(e.to_string()))?;
-        }
         let max_time = params.max_time;
-        let report = run
-            .run(|time, value| progress(Progress::Step { time, max_time, value }))
-            .map_err(|e| Error::Report(format!("Re {re}: {e}")))?;
-        previous = Some(run.fluid().velocity().clone());
-        let point = DragCurvePoint::from_report(&report)?;
+        let mut solve = |d_over_dx: f64, initial: Option<&[ibm::Field; 3]>| -> Result<(IsolatedReport, [ibm::Field; 3])> {
+            let mut setup = params.setup(re, d_over_dx);
+            if initial.is_some() {
+                // A converged neighbouring field needs less settling time than a cold start.
+                setup.min_time = setup.min_time.min(4.0);
+            }
+            let mut run = IsolatedBody::new(setup).map_err(|e| Error::Report(e.to_string()))?;
+            if let Some(v) = initial {
+                run.set_initial_velocity(v).map_err(|e| Error::Report(e.to_string()))?;
+            }
+            let report = run
+                .run(|time, value| progress(Progress::Step { time, max_time, value }))
+                .map_err(|e| Error::Report(format!("Re {re}, D/h {d_over_dx}: {e}")))?;
+            Ok((report, run.fluid().velocity().clone()))
+        };
+        let point = match params.target_error {
+            None => {
+                let (report, field) = solve(params.d_over_dx, previous.as_ref())?;
+                previous = Some(field);
+                DragCurvePoint::from_report(&report)?
+            }
+            Some(target) => {
+                let (pilot6, _) = solve(PILOT_D_OVER_DX[0], None)?;
+                let (pilot8, _) = solve(PILOT_D_OVER_DX[1], None)?;
+                let pilots = [pilot6.cd, pilot8.cd];
+                let (n, estimate, range) = estimate_resolution(pilots, target);
+                let pilot_time = pilot6.wall_s + pilot8.wall_s;
+                let chosen = if n == PILOT_D_OVER_DX[1] { pilot8 } else { solve(n, None)?.0 };
+                let mut point = DragCurvePoint::from_report(&chosen)?;
+                // Wall time of the point = pilots plus the chosen run (when it is not a pilot).
+                point.wall_s = pilot_time + if n == PILOT_D_OVER_DX[1] { 0.0 } else { point.wall_s };
+                point.target_error = Some(target);
+                point.pilot_cd = Some(pilots);
+                point.estimated_error = Some(estimate);
+                point.estimated_error_range = Some(range);
+                point
+            }
+        };
         progress(Progress::Finished { label, skipped: false, wall_s: point.wall_s });
         points.retain(|p| !p.same_case(params, re));
         points.push(point);
@@ -268,10 +343,10 @@ fn report(points: &[DragCurvePoint]) -> String {
             corr("haider-levenspiel"),
         );
     }
-    s += "\nPercentages: resolved C_d relative to each value. Schiller–Naumann is itself about 5 % low near Re 20.\n\n## Speed against error\n\n| Re | D/h | cells | steps | wall time (s) | error vs Fornberg | error vs Clift–Grace–Weber |\n|---|---|---|---|---|---|---|\n";
+    s += "\nPercentages: resolved C_d relative to each value. Schiller–Naumann is itself about 5 % low near Re 20.\n\n## Speed against error\n\n| Re | D/h | cells | steps | wall time (s) | error vs Fornberg | error vs Clift–Grace–Weber | estimated discretisation error [bracket] |\n|---|---|---|---|---|---|---|---|\n";
     for p in points {
         s += &format!(
-            "| {} | {} | {} | {} | {:.1} | {} | {} |\n",
+            "| {} | {} | {} | {} | {:.1} | {} | {} | {} |\n",
             p.re,
             p.d_over_dx,
             p.cells,
@@ -279,6 +354,10 @@ fn report(points: &[DragCurvePoint]) -> String {
             p.wall_s,
             p.reference.map_or("–".into(), |c| pct(p.cd, c)),
             p.correlation("clift-grace-weber").map_or("–".into(), |c| pct(p.cd, c)),
+            match (p.estimated_error, p.estimated_error_range) {
+                (Some(e), Some([lo, hi])) => format!("{:.2} % [{:.2}, {:.2}] (pilots D/h 6, 8)", 100.0 * e, 100.0 * lo, 100.0 * hi),
+                _ => "–".into(),
+            },
         );
     }
     s
