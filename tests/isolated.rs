@@ -88,7 +88,7 @@ fn bad_isolated_setups_are_refused() {
     let e = IsolatedBody::new(s).err().unwrap().to_string();
     assert!(e.contains("re"), "{e}");
     let mut s = IsolatedSetup::new(BodyKind::Cylinder, 20.0, 8.0);
-    s.upstream = 59.0;
+    s.upstream = 119.0;
     let e = IsolatedBody::new(s).err().unwrap().to_string();
     assert!(e.contains("upstream"), "{e}");
     let mut s = IsolatedSetup::new(BodyKind::Sphere, 20.0, 8.0);
