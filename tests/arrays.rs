@@ -161,7 +161,8 @@ fn positions_file_reproduces_the_generated_random_array() {
 /// Galilean invariance. A fixed SC sphere in a stream held at U (frame A) and the same
 /// sphere translating at −U through fluid whose bulk is held at 0, started from A's
 /// field minus U (frame B), feel the same drag: B averaged while the sphere crosses two
-/// cells (sampling its sub-cell positions) within 1.5 % of A.
+/// cells (sampling its sub-cell positions) within 1.5 % of A; the loads include the rate
+/// of change of the fluid momentum inside the body, and that momentum is the body's.
 #[test]
 fn translating_sphere_is_galilean_invariant() {
     use ibm::body::{Body, Motion, Shape};
@@ -201,4 +202,11 @@ fn translating_sphere_is_galilean_invariant() {
     eprintln!("fixed {drag_a:.5}, translating {drag_b:.5} ({:+.2} %), centre now {centre:?}", 100.0 * (drag_b / drag_a - 1.0));
     assert!((centre[0] - (8.13 - b.time())).abs() < 1e-9, "the body moved with V");
     assert!((drag_b / drag_a - 1.0).abs() < 0.015, "{drag_b} vs {drag_a}");
+    // The fluid inside moves with the body: ∫_body u dV ≈ V · V_h, with V_h = 4/3 πR³ +
+    // πRh²/3 the volume of the level set's linearly smoothed indicator. Measured +2.4 %:
+    // the diffuse interface carries the fluid just outside the surface along; band 4 %.
+    let inside = b.immersed().unwrap().internal_momentum().unwrap()[0].0[0];
+    let expected = -(4.0 / 3.0 * std::f64::consts::PI * 64.0 + std::f64::consts::PI * 4.0 / 3.0);
+    eprintln!("internal momentum {inside:.3} vs {expected:.3}");
+    assert!((inside / expected - 1.0).abs() < 0.04, "{inside} vs {expected}");
 }

@@ -381,6 +381,14 @@ impl Fluid {
             self.velocity[2].fill(0.0);
         }
         self.fill_ghosts();
+        self.velocity_replaced();
+    }
+
+    /// After the velocity is set from outside, the momentum inside the bodies is remeasured.
+    pub(crate) fn velocity_replaced(&mut self) {
+        if let Some(ib) = &mut self.immersed {
+            ib.forget_internal_momentum();
+        }
     }
 
     /// Copy the velocity from fields on the same grid (e.g. a converged run used as an
@@ -390,6 +398,7 @@ impl Fluid {
             self.velocity[c].data_mut().copy_from_slice(velocity[c].data());
         }
         self.fill_ghosts();
+        self.velocity_replaced();
     }
 
     /// Set the pressure (Pa) from a function of the cell-centre position.
@@ -403,6 +412,9 @@ impl Fluid {
     /// Advance one full RK3 step.
     pub fn step(&mut self) -> Result<StepInfo> {
         let (dt, cfl) = self.choose_time_step()?;
+        if let Some(ib) = &mut self.immersed {
+            ib.begin_step(&self.velocity);
+        }
         let mut rhs_mean: f64 = 0.0;
         let mut stage_end = self.time;
         for rk in &RK3 {
@@ -413,7 +425,7 @@ impl Fluid {
         self.steps += 1;
         self.timings.steps += 1;
         if let Some(ib) = &mut self.immersed {
-            ib.finish_step(&self.velocity, self.components);
+            ib.finish_step(&self.velocity, self.components, dt, self.params.density);
         }
         Ok(StepInfo {
             step: self.steps,

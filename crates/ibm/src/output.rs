@@ -81,6 +81,7 @@ impl Fluid {
         self.steps = steps;
         self.mean_flow.driving_force = driving_force;
         self.mean_flow.bulk_before_correction = bulk_before_correction;
+        self.velocity_replaced();
         Ok(())
     }
 }

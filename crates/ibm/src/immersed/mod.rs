@@ -110,6 +110,12 @@ pub struct ImmersedBoundaries {
     layout: Option<(Grid, [bool; 3])>,
     /// Centres at t = 0 (translating bodies move from there).
     initial_centres: Vec<[f64; 3]>,
+    /// Per body, per component: the faces inside the body as (offset, volume-fraction ×
+    /// cell volume, position relative to the centre), for the internal momentum.
+    interior: Vec<[Vec<(usize, f64, [f64; 3])>; 3]>,
+    /// Fluid momentum and angular momentum per unit density inside each body at the start
+    /// of the current step (None until measured, and after the velocity is replaced).
+    internal_momentum: Option<Vec<([f64; 3], [f64; 3])>>,
 }
 
 impl ImmersedBoundaries {
@@ -198,6 +204,8 @@ impl ImmersedBoundaries {
             cell_volume: grid.h.powi(3),
             layout: None,
             initial_centres,
+            interior: Vec::new(),
+            internal_momentum: None,
         })
     }
 
@@ -207,13 +215,16 @@ impl ImmersedBoundaries {
     /// a bounded face is refused.
     pub(crate) fn attach(&mut self, grid: &Grid, periodic: [bool; 3]) -> Result<()> {
         let mut stencils = Vec::with_capacity(self.bodies.len());
+        let mut interior = Vec::with_capacity(self.bodies.len());
         let mut near = false;
         for b in 0..self.bodies.len() {
             let (st, body_near) = self.body_stencils(grid, periodic, b)?;
             stencils.push(st);
+            interior.push(interior_faces(grid, periodic, &self.bodies[b]));
             near |= body_near;
         }
         self.stencils = stencils;
+        self.interior = interior;
         self.near_boundary = near;
         self.layout = Some((grid.clone(), periodic));
         Ok(())
@@ -284,6 +295,7 @@ impl ImmersedBoundaries {
                 }
                 let (st, body_near) = self.body_stencils(&grid, periodic, b)?;
                 self.stencils[b] = st;
+                self.interior[b] = interior_faces(&grid, periodic, &self.bodies[b]);
                 near |= body_near;
             }
         }
@@ -425,15 +437,120 @@ impl ImmersedBoundaries {
         Slip { max, rms: (sum / count.max(1) as f64).sqrt() }
     }
 
-    /// Close the step: publish the step-averaged loads and the slip of the projected
-    /// end-of-step velocity.
-    pub(crate) fn finish_step(&mut self, velocity: &[Field; 3], components: usize) {
+    /// Fluid momentum and angular momentum (about the centre) per unit density inside each
+    /// body: Σ α u h³ and Σ α r × u h³ over the faces inside it (α the face's volume
+    /// fraction from the level set).
+    fn measure_internal_momentum(&self, velocity: &[Field; 3]) -> Vec<([f64; 3], [f64; 3])> {
+        self.interior
+            .iter()
+            .map(|faces| {
+                let (mut p, mut l) = ([0.0; 3], [0.0; 3]);
+                for (c, list) in faces.iter().enumerate() {
+                    let data = velocity[c].data();
+                    for &(o, w, r) in list {
+                        let mut m = [0.0; 3];
+                        m[c] = w * data[o];
+                        p[c] += m[c];
+                        l[0] += r[1] * m[2] - r[2] * m[1];
+                        l[1] += r[2] * m[0] - r[0] * m[2];
+                        l[2] += r[0] * m[1] - r[1] * m[0];
+                    }
+                }
+                (p, l)
+            })
+            .collect()
+    }
+
+    /// Fluid momentum and angular momentum per unit density inside each body, ∫ u dV and
+    /// ∫ r × u dV (m⁴/s, m⁵/s), as of the end of the last step.
+    pub fn internal_momentum(&self) -> Option<&[([f64; 3], [f64; 3])]> {
+        self.internal_momentum.as_deref()
+    }
+
+    /// Measure the internal momentum at the start of a step if it is not known.
+    pub(crate) fn begin_step(&mut self, velocity: &[Field; 3]) {
+        if self.internal_momentum.is_none() {
+            self.internal_momentum = Some(self.measure_internal_momentum(velocity));
+        }
+    }
+
+    /// The velocity was replaced (initial condition, checkpoint): remeasure next step.
+    pub(crate) fn forget_internal_momentum(&mut self) {
+        self.internal_momentum = None;
+    }
+
+    /// Close a step of length `dt`: add the rate of change of the fluid momentum inside
+    /// each body, ρ d/dt ∫_body u dV (and its moment), to the step-averaged IBM reaction —
+    /// the load on the body is F = −ρ Σ F_l ΔV_l + ρ d/dt ∫_body u dV (Uhlmann 2005,
+    /// Breugem 2012), the second term evaluated over the step; publish the loads and the
+    /// slip of the projected end-of-step velocity.
+    pub(crate) fn finish_step(&mut self, velocity: &[Field; 3], components: usize, dt: f64, density: f64) {
         self.slip_after_projection = self.slip(velocity, components);
+        let now = self.measure_internal_momentum(velocity);
+        if let Some(before) = &self.internal_momentum {
+            for (acc, ((p0, l0), (p1, l1))) in self.accumulating.iter_mut().zip(before.iter().zip(&now)) {
+                for a in 0..3 {
+                    acc.force[a] += density * (p1[a] - p0[a]) / dt;
+                    acc.torque[a] += density * (l1[a] - l0[a]) / dt;
+                }
+            }
+        }
+        self.internal_momentum = Some(now);
         self.loads = std::mem::replace(
             &mut self.accumulating,
             vec![BodyLoads::default(); self.bodies.len()],
         );
     }
+}
+
+/// Faces of each velocity component inside `body`, with the volume fraction of their
+/// control volume from the level set φ = |x − c| − R (α = clamp(½ − φ/h, 0, 1)), times h³,
+/// and their position relative to the centre (minimum image on periodic axes).
+fn interior_faces(grid: &Grid, periodic: [bool; 3], body: &Body) -> [Vec<(usize, f64, [f64; 3])>; 3] {
+    let (h, r) = (grid.h, body.shape.radius());
+    let active: Vec<usize> = (0..3).filter(|&a| grid.n[a] > 1).collect();
+    Axis::ALL.map(|c| {
+        let mut faces = Vec::new();
+        // Index ranges covering the body plus a cell, unwrapped.
+        let range = |a: usize| -> std::ops::RangeInclusive<isize> {
+            if grid.n[a] == 1 {
+                return 0..=0;
+            }
+            let offset = if c.index() == a { 1.0 } else { 0.5 };
+            let lo = ((body.centre[a] - grid.origin[a] - r - h) / h - offset).floor() as isize;
+            let hi = ((body.centre[a] - grid.origin[a] + r + h) / h - offset).ceil() as isize;
+            lo..=hi
+        };
+        for k in range(2) {
+            for j in range(1) {
+                for i in range(0) {
+                    let x = grid.position(Location::Face(c), i, j, k);
+                    let mut rel = [0.0; 3];
+                    for &a in &active {
+                        rel[a] = x[a] - body.centre[a];
+                    }
+                    let d = active.iter().map(|&a| rel[a] * rel[a]).sum::<f64>().sqrt();
+                    let alpha = (0.5 - (d - r) / h).clamp(0.0, 1.0);
+                    if alpha == 0.0 {
+                        continue;
+                    }
+                    let mut index = [i, j, k];
+                    let mut valid = true;
+                    for a in 0..3 {
+                        if periodic[a] {
+                            index[a] = index[a].rem_euclid(grid.n[a] as isize);
+                        } else if !(0..grid.n[a] as isize).contains(&index[a]) {
+                            valid = false;
+                        }
+                    }
+                    if valid {
+                        faces.push((crate::field::offset_on(grid, index), alpha * h.powi(3), rel));
+                    }
+                }
+            }
+        }
+        faces
+    })
 }
 
 /// The stencil of a point for a field at `location`: first node index and weights per
