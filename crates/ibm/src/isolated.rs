@@ -63,6 +63,9 @@ pub struct IsolatedSetup {
     pub max_time: f64,
     /// Relative change of the coefficients per D/U below which the flow is steady.
     pub steady_tolerance: f64,
+    /// Streamwise offset of the body centre from the nominal position, in cells (the
+    /// diffuse-interface error oscillates with the body's sub-cell position).
+    pub subcell_offset: f64,
 }
 
 impl IsolatedSetup {
@@ -87,6 +90,7 @@ impl IsolatedSetup {
             min_time: 10.0,
             max_time,
             steady_tolerance: 1e-4,
+            subcell_offset: 0.137,
         }
     }
 
@@ -127,6 +131,9 @@ impl IsolatedSetup {
                 self.max_time,
                 format!("> min_time = {} D/U", self.min_time),
             ));
+        }
+        if !(0.0..1.0).contains(&self.subcell_offset) {
+            return Err(invalid("subcell_offset", self.subcell_offset, "0 <= offset < 1 cell"));
         }
         if !(self.steady_tolerance > 0.0) {
             return Err(invalid("steady_tolerance", self.steady_tolerance, "> 0"));
@@ -251,7 +258,7 @@ impl IsolatedBody {
         // On the lateral mid-planes (the grid is mirror-symmetric about them, so a steady
         // wake carries no spurious lift); off the x grid lines by a fraction of a cell.
         let centre = [
-            setup.upstream + 0.137 * h,
+            setup.upstream + setup.subcell_offset * h,
             0.5 * lengths[1],
             0.5 * if two_d { h } else { lengths[2] },
         ];

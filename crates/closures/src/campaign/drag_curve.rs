@@ -42,12 +42,16 @@ pub struct DragCurveParams {
 /// convergence study (README: 2.3 for c = 0.064 and 0.216, 2.4 and 2.7 for c = 0.125).
 pub const OBSERVED_ORDER: (f64, f64) = (2.3, 0.3);
 
+/// Streamwise sub-cell positions of the body (cells) averaged in each pilot C_d; the
+/// first is the campaign's usual position.
+pub const PILOT_OFFSETS: [f64; 2] = [0.137, 0.637];
+
 /// Pilot resolutions of `--target-error` and the resolutions it may choose.
 pub const PILOT_D_OVER_DX: [f64; 2] = [6.0, 8.0];
 pub const CANDIDATE_D_OVER_DX: [f64; 8] = [8.0, 10.0, 12.0, 16.0, 20.0, 24.0, 28.0, 32.0];
 
 /// The coarsest candidate D/h whose estimated relative C_d error is below `target`,
-/// from C_d at the two pilot resolutions and the observed order p: Richardson's
+/// from C_d at the two pilot resolutions (each averaged over [`PILOT_OFFSETS`]) and the observed order p: Richardson's
 /// C_d∞ = C_d(8) + (C_d(8) − C_d(6)) / ((8/6)^p − 1), then e(n) = |C_d(8)/C_d∞ − 1| (8/n)^p.
 /// Returns (D/h, estimate at p, [estimate at p + δp, estimate at p − δp]) — the bracket
 /// is the estimate's uncertainty from the order's spread; the finest candidate if none
@@ -211,8 +215,9 @@ pub fn run(params: &DragCurveParams, mut progress: impl FnMut(Progress)) -> Resu
             continue;
         }
         let max_time = params.max_time;
-        let mut solve = |d_over_dx: f64, initial: Option<&[ibm::Field; 3]>| -> Result<(IsolatedReport, [ibm::Field; 3])> {
+        let mut solve = |d_over_dx: f64, offset: f64, initial: Option<&[ibm::Field; 3]>| -> Result<(IsolatedReport, [ibm::Field; 3])> {
             let mut setup = params.setup(re, d_over_dx);
+            setup.subcell_offset = offset;
             if initial.is_some() {
                 // A converged neighbouring field needs less settling time than a cold start.
                 setup.min_time = setup.min_time.min(4.0);
@@ -228,20 +233,25 @@ pub fn run(params: &DragCurveParams, mut progress: impl FnMut(Progress)) -> Resu
         };
         let point = match params.target_error {
             None => {
-                let (report, field) = solve(params.d_over_dx, previous.as_ref())?;
+                let (report, field) = solve(params.d_over_dx, PILOT_OFFSETS[0], previous.as_ref())?;
                 previous = Some(field);
                 DragCurvePoint::from_report(&report)?
             }
             Some(target) => {
-                let (pilot6, _) = solve(PILOT_D_OVER_DX[0], None)?;
-                let (pilot8, _) = solve(PILOT_D_OVER_DX[1], None)?;
-                let pilots = [pilot6.cd, pilot8.cd];
+                // Each pilot C_d is the mean over sub-cell body positions, so that the
+                // estimate does not ride on the oscillation of the error with position.
+                let mut pilots = [0.0; 2];
+                let mut pilot_time = 0.0;
+                for (k, &n) in PILOT_D_OVER_DX.iter().enumerate() {
+                    for &offset in &PILOT_OFFSETS {
+                        let (r, _) = solve(n, offset, None)?;
+                        pilots[k] += r.cd / PILOT_OFFSETS.len() as f64;
+                        pilot_time += r.wall_s;
+                    }
+                }
                 let (n, estimate, range) = estimate_resolution(pilots, target);
-                let pilot_time = pilot6.wall_s + pilot8.wall_s;
-                let chosen = if n == PILOT_D_OVER_DX[1] { pilot8 } else { solve(n, None)?.0 };
-                let mut point = DragCurvePoint::from_report(&chosen)?;
-                // Wall time of the point = pilots plus the chosen run (when it is not a pilot).
-                point.wall_s = pilot_time + if n == PILOT_D_OVER_DX[1] { 0.0 } else { point.wall_s };
+                let mut point = DragCurvePoint::from_report(&solve(n, PILOT_OFFSETS[0], None)?.0)?;
+                point.wall_s += pilot_time;
                 point.target_error = Some(target);
                 point.pilot_cd = Some(pilots);
                 point.estimated_error = Some(estimate);
