@@ -159,6 +159,10 @@ pub struct IsolatedReport {
     pub cl_components: [f64; 2],
     /// Half the peak-to-peak lift over the averaging window (0 when steady).
     pub cl_amplitude: f64,
+    /// Torque on the body about its centre at the end of the run, in units of ρU²D³
+    /// (per unit length for the cylinder: ρU²D²); zero for a fixed symmetric body up to
+    /// discretisation error.
+    pub torque: [f64; 3],
     /// Strouhal number f D / U of the lift (None when steady).
     pub st: Option<f64>,
     /// Recirculation length behind the rear surface along the centreline (diameters).
@@ -318,6 +322,16 @@ impl IsolatedBody {
         [load.force[0], load.force[1], load.force[2]].map(|f| f / reference)
     }
 
+    /// Torque in ρU²D³ (the run's units; per unit length in 2-D).
+    fn torque_coefficient(&self) -> [f64; 3] {
+        let load = self.fluid.immersed().expect("set at construction").loads()[0];
+        let per_length = match self.setup.body {
+            BodyKind::Sphere => 1.0,
+            BodyKind::Cylinder => 1.0 / self.fluid.grid().h,
+        };
+        load.torque.map(|t| t * per_length)
+    }
+
     /// Advance to a steady state or `max_time`, calling `progress(time, C_d)` after each
     /// step.
     pub fn run(&mut self, mut progress: impl FnMut(f64, f64)) -> Result<IsolatedReport> {
@@ -363,6 +377,7 @@ impl IsolatedBody {
             cl: (lift[0] * lift[0] + lift[1] * lift[1]).sqrt(),
             cl_components: lift,
             cl_amplitude,
+            torque: self.torque_coefficient(),
             st,
             wake_length: self.wake_length(),
             steady,
