@@ -13,9 +13,22 @@ use ibm::arrays::{periodic_array, Lattice};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let r = periodic_array(Lattice::SimpleCubic, 0.125, 0.0, 8.0)?;
     let zick_homsy = 4.292;
-    println!("SC array, phi = {:.4}, D/h = {:.2}, {:?} cells, {} steps, {:.1} s", r.phi, r.d_over_dx, r.cells, r.steps, r.wall_s);
-    println!("total force  K = F/(6 pi mu a U_s) = {:.4}  (Zick & Homsy {zick_homsy}, {:+.1} %)", r.k_total, 100.0 * (r.k_total / zick_homsy - 1.0));
-    println!("drag only    F = F_d/(3 pi mu d U_s) = {:.4}  (= (1 - phi) K)", r.f_drag);
-    println!("from dp/dx   K = {:.4}; marker slip {:.2e} U_s; divergence {:.1e}", r.k_pressure_gradient, r.marker_slip_max, r.divergence);
+    println!(
+        "SC array, phi = {:.4}, D/h = {:.2}, {:?} cells, {} steps, {:.1} s",
+        r.phi, r.d_over_dx, r.cells, r.steps, r.wall_s
+    );
+    println!(
+        "total force  K = F/(6 pi mu a U_s) = {:.4}  (Zick & Homsy {zick_homsy}, {:+.1} %)",
+        r.k_total,
+        100.0 * (r.k_total / zick_homsy - 1.0)
+    );
+    println!(
+        "drag only    F = F_d/(3 pi mu d U_s) = {:.4}  (= (1 - phi) K)",
+        r.f_drag
+    );
+    println!(
+        "from dp/dx   K = {:.4}; marker slip {:.2e} U_s; divergence {:.1e}",
+        r.k_pressure_gradient, r.marker_slip_max, r.divergence
+    );
     Ok(())
 }

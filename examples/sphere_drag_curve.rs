@@ -34,7 +34,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             p.cd,
             cgw,
             100.0 * (p.cd / cgw - 1.0),
-            p.reference.map_or(String::new(), |f| format!("; Fornberg {f}, {:+.1} %", 100.0 * (p.cd / f - 1.0)))
+            p.reference.map_or(String::new(), |f| format!(
+                "; Fornberg {f}, {:+.1} %",
+                100.0 * (p.cd / f - 1.0)
+            ))
         );
     }
     println!("files in {}", out.display());

@@ -14,7 +14,10 @@ fn main() {
         .nth(1)
         .and_then(|a| a.parse().ok())
         .unwrap_or(3);
-    let d_over_dx: f64 = std::env::args().nth(2).and_then(|a| a.parse().ok()).unwrap_or(8.0);
+    let d_over_dx: f64 = std::env::args()
+        .nth(2)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(8.0);
     let (phi, re) = (0.2, 20.0);
     let mut values = Vec::new();
     for seed in 1..=k {

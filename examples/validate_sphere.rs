@@ -8,19 +8,28 @@
 use ibm::isolated::{BodyKind, IsolatedBody, IsolatedSetup};
 
 fn main() {
-    let table: toml::Table = include_str!("../validation/isolated_bodies.toml").parse().unwrap();
+    let table: toml::Table = include_str!("../validation/isolated_bodies.toml")
+        .parse()
+        .unwrap();
     let sphere = &table["sphere"];
     let tolerance = sphere["tolerance_d16"].as_float().unwrap();
-    let d_over_dx: f64 = std::env::args().nth(1).map_or(16.0, |a| a.parse().expect("D/h"));
+    let d_over_dx: f64 = std::env::args()
+        .nth(1)
+        .map_or(16.0, |a| a.parse().expect("D/h"));
     let res = sphere["re"].as_array().unwrap();
     let cds = sphere["cd"].as_array().unwrap();
     let mut ok = true;
-    println!("| Re | D/h | domain (D) | cells | C_d | Fornberg | error | wake L/d | steps | wall s |");
+    println!(
+        "| Re | D/h | domain (D) | cells | C_d | Fornberg | error | wake L/d | steps | wall s |"
+    );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for (re, reference) in res.iter().zip(cds) {
         let (re, reference) = (re.as_float().unwrap(), reference.as_float().unwrap());
         let setup = IsolatedSetup::new(BodyKind::Sphere, re, d_over_dx);
-        let r = IsolatedBody::new(setup).expect("set-up").run(|_, _| {}).expect("run");
+        let r = IsolatedBody::new(setup)
+            .expect("set-up")
+            .run(|_, _| {})
+            .expect("run");
         let e = r.cd / reference - 1.0;
         ok &= e.abs() < tolerance;
         println!(

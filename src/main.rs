@@ -117,7 +117,10 @@ impl IsolatedArgs {
         if let Some(d) = &self.domain {
             let wanted = if body == BodyKind::Sphere { 3 } else { 2 };
             if d.len() != wanted {
-                return Err(format!("--domain {d:?}: give {wanted} extents in diameters (LX,LY{})", if wanted == 3 { ",LZ" } else { "" }));
+                return Err(format!(
+                    "--domain {d:?}: give {wanted} extents in diameters (LX,LY{})",
+                    if wanted == 3 { ",LZ" } else { "" }
+                ));
             }
             s.domain[..wanted].copy_from_slice(d);
             s.upstream = s.upstream.min(d[0] / 3.0);
@@ -143,7 +146,10 @@ impl IsolatedArgs {
 }
 
 /// Run an isolated body, reporting progress every 5 D/U on stderr.
-fn run_isolated(args: &IsolatedArgs, body: ibm::isolated::BodyKind) -> Result<(), Box<dyn std::error::Error>> {
+fn run_isolated(
+    args: &IsolatedArgs,
+    body: ibm::isolated::BodyKind,
+) -> Result<(), Box<dyn std::error::Error>> {
     let mut run = ibm::isolated::IsolatedBody::new(args.setup(body)?)?;
     let mut next = 5.0;
     let r = run.run(|t, cd| {
@@ -540,7 +546,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         }
         Command::Closure { command } => run_closure(command)?,
         Command::Calibrate { command } => run_calibrate(command)?,
-        Command::Run { scene, restart, json } => {
+        Command::Run {
+            scene,
+            restart,
+            json,
+        } => {
             let scene = ibm::scene::Scene::read(&scene)?;
             let mut next = 0;
             let r = scene.run(restart.as_deref(), |step, time| {
@@ -573,11 +583,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             let lattice = match (positions, lattice) {
                 (Some(path), _) => ibm::arrays::read_positions(&path)?,
                 (None, lattice) => match lattice {
-                LatticeArg::Sc => Lattice::SimpleCubic,
-                LatticeArg::Bcc => Lattice::BodyCentredCubic,
-                LatticeArg::Fcc => Lattice::FaceCentredCubic,
-                LatticeArg::Square => Lattice::Square,
-                LatticeArg::Random => Lattice::Random { particles, seed },
+                    LatticeArg::Sc => Lattice::SimpleCubic,
+                    LatticeArg::Bcc => Lattice::BodyCentredCubic,
+                    LatticeArg::Fcc => Lattice::FaceCentredCubic,
+                    LatticeArg::Square => Lattice::Square,
+                    LatticeArg::Random => Lattice::Random { particles, seed },
                 },
             };
             let r = ibm::arrays::periodic_array(lattice, phi, re, d_over_dx)?;
@@ -620,7 +630,16 @@ fn run_calibrate(command: CalibrateCommand) -> Result<(), Box<dyn std::error::Er
     use closures::campaign::{arrays, drag_curve, Progress};
     use indicatif::{ProgressBar, ProgressStyle};
     match command {
-        CalibrateCommand::Arrays { lattice, phi, re, d_over_dx, realisations, particles, out, json } => {
+        CalibrateCommand::Arrays {
+            lattice,
+            phi,
+            re,
+            d_over_dx,
+            realisations,
+            particles,
+            out,
+            json,
+        } => {
             let params = arrays::ArraysParams {
                 kind: match lattice {
                     CampaignLattice::Sc => arrays::ArrayKind::Sc,
@@ -635,27 +654,55 @@ fn run_calibrate(command: CalibrateCommand) -> Result<(), Box<dyn std::error::Er
                 out,
             };
             let bar = ProgressBar::new_spinner().with_style(
-                ProgressStyle::with_template("{spinner} {prefix} ({elapsed} elapsed)").expect("valid template"),
+                ProgressStyle::with_template("{spinner} {prefix} ({elapsed} elapsed)")
+                    .expect("valid template"),
             );
             bar.enable_steady_tick(std::time::Duration::from_millis(200));
             let results = arrays::run(&params, |p| match p {
-                Progress::Started { index, total, label } => bar.set_prefix(format!("[{}/{}] {label}", index + 1, total)),
+                Progress::Started {
+                    index,
+                    total,
+                    label,
+                } => bar.set_prefix(format!("[{}/{}] {label}", index + 1, total)),
                 Progress::Step { .. } => {}
-                Progress::Finished { label, skipped, wall_s } => {
-                    bar.println(format!("{label}: {} in {wall_s:.1} s", if skipped { "already done" } else { "finished" }))
-                }
+                Progress::Finished {
+                    label,
+                    skipped,
+                    wall_s,
+                } => bar.println(format!(
+                    "{label}: {} in {wall_s:.1} s",
+                    if skipped { "already done" } else { "finished" }
+                )),
             })?;
             bar.finish_and_clear();
             emit(json, &results, |r| {
-                let mut s = format!("{:>6} {:>6} {:>10} {:>8} {:>10}\n", "phi", "Re", "F_drag", "s.d.", "F_total");
+                let mut s = format!(
+                    "{:>6} {:>6} {:>10} {:>8} {:>10}\n",
+                    "phi", "Re", "F_drag", "s.d.", "F_total"
+                );
                 for p in &r.points {
-                    s += &format!("{:>6} {:>6} {:>10.4} {:>8.4} {:>10.4}\n", p.phi, p.re, p.f_drag, p.f_drag_sd, p.f_total);
+                    s += &format!(
+                        "{:>6} {:>6} {:>10.4} {:>8.4} {:>10.4}\n",
+                        p.phi, p.re, p.f_drag, p.f_drag_sd, p.f_total
+                    );
                 }
                 s + &format!("files in {}", params.out.display())
             });
         }
-        CalibrateCommand::DragCurve { re, d_over_dx, quick, domain, target_error, out, json } => {
-            let mut params = if quick { drag_curve::DragCurveParams::quick(out) } else { drag_curve::DragCurveParams::full(out) };
+        CalibrateCommand::DragCurve {
+            re,
+            d_over_dx,
+            quick,
+            domain,
+            target_error,
+            out,
+            json,
+        } => {
+            let mut params = if quick {
+                drag_curve::DragCurveParams::quick(out)
+            } else {
+                drag_curve::DragCurveParams::full(out)
+            };
             if let Some(re) = re {
                 params.re = re;
             }
@@ -676,34 +723,56 @@ fn run_calibrate(command: CalibrateCommand) -> Result<(), Box<dyn std::error::Er
                 params.upstream = params.upstream.min(d[0] / 3.0);
             }
             let bar = ProgressBar::new(1000).with_style(
-                ProgressStyle::with_template("{prefix} [{bar:30}] t = {msg} ({elapsed} elapsed, ETA {eta})")
-                    .expect("valid template")
-                    .progress_chars("=> "),
+                ProgressStyle::with_template(
+                    "{prefix} [{bar:30}] t = {msg} ({elapsed} elapsed, ETA {eta})",
+                )
+                .expect("valid template")
+                .progress_chars("=> "),
             );
             let points = drag_curve::run(&params, |p| match p {
-                Progress::Started { index, total, label } => {
+                Progress::Started {
+                    index,
+                    total,
+                    label,
+                } => {
                     bar.reset();
                     bar.set_prefix(format!("[{}/{}] {label}", index + 1, total));
                 }
-                Progress::Step { time, max_time, value } => {
+                Progress::Step {
+                    time,
+                    max_time,
+                    value,
+                } => {
                     bar.set_position((1000.0 * time / max_time).min(1000.0) as u64);
                     bar.set_message(format!("{time:.1} D/U, C_d {value:.4}"));
                 }
-                Progress::Finished { label, skipped, wall_s } => {
-                    bar.println(format!("{label}: {} in {wall_s:.1} s", if skipped { "already done" } else { "finished" }));
+                Progress::Finished {
+                    label,
+                    skipped,
+                    wall_s,
+                } => {
+                    bar.println(format!(
+                        "{label}: {} in {wall_s:.1} s",
+                        if skipped { "already done" } else { "finished" }
+                    ));
                 }
             })?;
             bar.finish_and_clear();
             emit(json, &points, |points| {
-                let mut s = format!("{:>6} {:>8} {:>8} {:>8} {:>8} {:>6} {:>8}\n", "Re", "C_d", "CGW", "SN", "Fornberg", "D/h", "wall s");
+                let mut s = format!(
+                    "{:>6} {:>8} {:>8} {:>8} {:>8} {:>6} {:>8}\n",
+                    "Re", "C_d", "CGW", "SN", "Fornberg", "D/h", "wall s"
+                );
                 for p in points {
                     s += &format!(
                         "{:>6} {:>8.4} {:>8.4} {:>8.4} {:>8} {:>6} {:>8.1}\n",
-                        p.re, p.cd,
+                        p.re,
+                        p.cd,
                         p.correlation("clift-grace-weber").unwrap_or(f64::NAN),
                         p.correlation("schiller-naumann").unwrap_or(f64::NAN),
                         p.reference.map_or("-".into(), |c| format!("{c:.4}")),
-                        p.d_over_dx, p.wall_s
+                        p.d_over_dx,
+                        p.wall_s
                     );
                 }
                 s + &format!("files in {}", params.out.display())

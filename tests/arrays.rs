@@ -147,13 +147,24 @@ fn positions_file_reproduces_the_generated_random_array() {
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("packing.csv");
     let (n, phi, seed) = (8, 0.2, 3);
-    dem::packing::random_sequential(n, 0.5, phi, 0.1, seed).unwrap().write_csv(&path).unwrap();
+    dem::packing::random_sequential(n, 0.5, phi, 0.1, seed)
+        .unwrap()
+        .write_csv(&path)
+        .unwrap();
     let from_file = periodic_array(read_positions(&path).unwrap(), phi, 10.0, 6.0).unwrap();
     let generated = periodic_array(Lattice::Random { particles: n, seed }, phi, 10.0, 6.0).unwrap();
     assert_eq!(from_file.n_particles, n);
-    assert!((from_file.k_total / generated.k_total - 1.0).abs() < 1e-9, "{} vs {}", from_file.k_total, generated.k_total);
+    assert!(
+        (from_file.k_total / generated.k_total - 1.0).abs() < 1e-9,
+        "{} vs {}",
+        from_file.k_total,
+        generated.k_total
+    );
     std::fs::write(&path, "x,y,z,radius\n0.5,0.5,0.5,0.5\n9.0,0.5,0.5,0.5\n").unwrap();
-    let e = periodic_array(read_positions(&path).unwrap(), phi, 10.0, 6.0).err().unwrap().to_string();
+    let e = periodic_array(read_positions(&path).unwrap(), phi, 10.0, 6.0)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("outside the periodic cube"), "{e}");
 }
 
@@ -167,25 +178,45 @@ fn positions_file_reproduces_the_generated_random_array() {
 fn translating_sphere_is_galilean_invariant() {
     use ibm::body::{Body, Motion, Shape};
     use ibm::immersed::{ForcingParams, ImmersedBoundaries};
-    use ibm::{Axis, BoundaryConditions, Fluid, FluidParams, Grid, MeanFlowControl, TimeStepControl};
+    use ibm::{
+        Axis, BoundaryConditions, Fluid, FluidParams, Grid, MeanFlowControl, TimeStepControl,
+    };
     let grid = Grid::new([16, 16, 16], 1.0).unwrap();
     let flow = |bulk: f64| FluidParams {
         viscosity: 0.8, // Re = U D / ν = 10
-        mean_flow: Some(MeanFlowControl { axis: Axis::X, bulk_velocity: bulk }),
-        time_step: TimeStepControl::Adaptive { cfl: 0.5, fourier: 0.15, max_dt: f64::INFINITY },
+        mean_flow: Some(MeanFlowControl {
+            axis: Axis::X,
+            bulk_velocity: bulk,
+        }),
+        time_step: TimeStepControl::Adaptive {
+            cfl: 0.5,
+            fourier: 0.15,
+            max_dt: f64::INFINITY,
+        },
         ..Default::default()
     };
-    let sphere = |motion| Body { shape: Shape::Sphere { radius: 4.0 }, centre: [8.13, 7.93, 8.05], motion };
+    let sphere = |motion| Body {
+        shape: Shape::Sphere { radius: 4.0 },
+        centre: [8.13, 7.93, 8.05],
+        motion,
+    };
     let mut a = Fluid::new(grid.clone(), BoundaryConditions::periodic(), flow(1.0)).unwrap();
-    a.set_immersed(ImmersedBoundaries::new(&grid, vec![sphere(Motion::Fixed)], ForcingParams::default()).unwrap()).unwrap();
+    a.set_immersed(
+        ImmersedBoundaries::new(&grid, vec![sphere(Motion::Fixed)], ForcingParams::default())
+            .unwrap(),
+    )
+    .unwrap();
     a.set_velocity(|c, _| if c == Axis::X { 1.0 } else { 0.0 });
     for _ in 0..600 {
         a.step().unwrap();
     }
     let drag_a = a.immersed().unwrap().loads()[0].force[0];
     let mut b = Fluid::new(grid.clone(), BoundaryConditions::periodic(), flow(0.0)).unwrap();
-    let moving = sphere(Motion::Translating { velocity: [-1.0, 0.0, 0.0] });
-    b.set_immersed(ImmersedBoundaries::new(&grid, vec![moving], ForcingParams::default()).unwrap()).unwrap();
+    let moving = sphere(Motion::Translating {
+        velocity: [-1.0, 0.0, 0.0],
+    });
+    b.set_immersed(ImmersedBoundaries::new(&grid, vec![moving], ForcingParams::default()).unwrap())
+        .unwrap();
     let mut shifted = a.velocity().clone();
     shifted[0].data_mut().iter_mut().for_each(|v| *v -= 1.0);
     b.set_velocity_fields(&shifted);
@@ -199,14 +230,26 @@ fn translating_sphere_is_galilean_invariant() {
     }
     let drag_b = impulse / time;
     let centre = b.immersed().unwrap().bodies()[0].centre;
-    eprintln!("fixed {drag_a:.5}, translating {drag_b:.5} ({:+.2} %), centre now {centre:?}", 100.0 * (drag_b / drag_a - 1.0));
-    assert!((centre[0] - (8.13 - b.time())).abs() < 1e-9, "the body moved with V");
-    assert!((drag_b / drag_a - 1.0).abs() < 0.015, "{drag_b} vs {drag_a}");
+    eprintln!(
+        "fixed {drag_a:.5}, translating {drag_b:.5} ({:+.2} %), centre now {centre:?}",
+        100.0 * (drag_b / drag_a - 1.0)
+    );
+    assert!(
+        (centre[0] - (8.13 - b.time())).abs() < 1e-9,
+        "the body moved with V"
+    );
+    assert!(
+        (drag_b / drag_a - 1.0).abs() < 0.015,
+        "{drag_b} vs {drag_a}"
+    );
     // The fluid inside moves with the body: ∫_body u dV ≈ V · V_h, with V_h = 4/3 πR³ +
     // πRh²/3 the volume of the level set's linearly smoothed indicator. Measured +2.4 %:
     // the diffuse interface carries the fluid just outside the surface along; band 4 %.
     let inside = b.immersed().unwrap().internal_momentum().unwrap()[0].0[0];
     let expected = -(4.0 / 3.0 * std::f64::consts::PI * 64.0 + std::f64::consts::PI * 4.0 / 3.0);
     eprintln!("internal momentum {inside:.3} vs {expected:.3}");
-    assert!((inside / expected - 1.0).abs() < 0.04, "{inside} vs {expected}");
+    assert!(
+        (inside / expected - 1.0).abs() < 0.04,
+        "{inside} vs {expected}"
+    );
 }

@@ -4,7 +4,9 @@
 use ibm::isolated::{BodyKind, IsolatedBody, IsolatedSetup};
 
 fn reference() -> toml::Table {
-    include_str!("../validation/isolated_bodies.toml").parse().unwrap()
+    include_str!("../validation/isolated_bodies.toml")
+        .parse()
+        .unwrap()
 }
 
 fn float(t: &toml::Value, key: &str) -> f64 {
@@ -12,7 +14,12 @@ fn float(t: &toml::Value, key: &str) -> f64 {
 }
 
 fn floats(t: &toml::Value, key: &str) -> Vec<f64> {
-    t[key].as_array().unwrap().iter().map(|v| v.as_float().unwrap()).collect()
+    t[key]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_float().unwrap())
+        .collect()
 }
 
 /// Steady 2-D cylinder at Re 20 and 40, D/h = 8, in the compact 60 × 40 D domain (the
@@ -26,19 +33,36 @@ fn steady_cylinder_matches_dennis_chang() {
         let mut setup = IsolatedSetup::new(BodyKind::Cylinder, re, 8.0);
         setup.domain = [60.0, 40.0, 0.0];
         setup.upstream = 20.0;
-        let report = IsolatedBody::new(setup)
-            .unwrap()
-            .run(|_, _| {})
-            .unwrap();
+        let report = IsolatedBody::new(setup).unwrap().run(|_, _| {}).unwrap();
         let cd_ref = floats(r, "cd")[i];
         let wake_ref = floats(r, "wake_length")[i];
         let e_cd = report.cd / cd_ref - 1.0;
         let e_wake = report.wake_length / wake_ref - 1.0;
-        eprintln!("Re {re}: C_d {:.4} ({:+.2} %), wake {:.3} D ({:+.1} %), {} steps, {:.1} s", report.cd, 100.0 * e_cd, report.wake_length, 100.0 * e_wake, report.steps, report.wall_s);
+        eprintln!(
+            "Re {re}: C_d {:.4} ({:+.2} %), wake {:.3} D ({:+.1} %), {} steps, {:.1} s",
+            report.cd,
+            100.0 * e_cd,
+            report.wake_length,
+            100.0 * e_wake,
+            report.steps,
+            report.wall_s
+        );
         assert!(report.steady, "Re {re}: steady wake expected");
-        assert!(e_cd.abs() < float(r, "tolerance_cd"), "Re {re}: C_d {} vs {cd_ref}", report.cd);
-        assert!(e_wake.abs() < float(r, "tolerance_wake"), "Re {re}: wake {} vs {wake_ref}", report.wake_length);
-        assert!(report.cl.abs() < 1e-3 * report.cd, "symmetric wake: C_l = {}", report.cl);
+        assert!(
+            e_cd.abs() < float(r, "tolerance_cd"),
+            "Re {re}: C_d {} vs {cd_ref}",
+            report.cd
+        );
+        assert!(
+            e_wake.abs() < float(r, "tolerance_wake"),
+            "Re {re}: wake {} vs {wake_ref}",
+            report.wake_length
+        );
+        assert!(
+            report.cl.abs() < 1e-3 * report.cd,
+            "symmetric wake: C_l = {}",
+            report.cl
+        );
         assert!(report.divergence < 1e-12 && report.marker_slip_max < 0.05);
     }
 }
@@ -55,11 +79,26 @@ fn cylinder_sheds_at_re_100_with_the_strouhal_number_of_williamson() {
     setup.max_time = 150.0;
     let report = IsolatedBody::new(setup).unwrap().run(|_, _| {}).unwrap();
     let st = report.st.expect("shedding detected");
-    eprintln!("St {st:.4}, C_d {:.4} ± {:.2e}, mean C_l {:.2e}, amplitude {:.3}, window {:?}", report.cd, report.cd_ci95, report.cl, report.cl_amplitude, report.averaging_window);
+    eprintln!(
+        "St {st:.4}, C_d {:.4} ± {:.2e}, mean C_l {:.2e}, amplitude {:.3}, window {:?}",
+        report.cd, report.cd_ci95, report.cl, report.cl_amplitude, report.averaging_window
+    );
     assert!(!report.steady);
-    assert!((st / float(r, "st") - 1.0).abs() < float(r, "tolerance_st"), "St = {st}");
-    assert!(report.cl < 0.05 * report.cl_amplitude, "mean lift {} vs amplitude {}", report.cl, report.cl_amplitude);
-    assert!(report.cl_amplitude > 0.1, "lift amplitude {}", report.cl_amplitude);
+    assert!(
+        (st / float(r, "st") - 1.0).abs() < float(r, "tolerance_st"),
+        "St = {st}"
+    );
+    assert!(
+        report.cl < 0.05 * report.cl_amplitude,
+        "mean lift {} vs amplitude {}",
+        report.cl,
+        report.cl_amplitude
+    );
+    assert!(
+        report.cl_amplitude > 0.1,
+        "lift amplitude {}",
+        report.cl_amplitude
+    );
     assert!(report.cd_ci95.is_finite() && report.cd_ci95 < 0.01 * report.cd);
 }
 
@@ -74,10 +113,23 @@ fn coarse_sphere_at_re_100_is_near_fornberg() {
     setup.upstream = 4.0;
     let report = IsolatedBody::new(setup).unwrap().run(|_, _| {}).unwrap();
     let error = report.cd / floats(r, "cd")[0] - 1.0;
-    eprintln!("sphere Re 100 D/h 8: C_d {:.4} ({:+.2} %), wake {:.3} D, {:.1} s", report.cd, 100.0 * error, report.wake_length, report.wall_s);
+    eprintln!(
+        "sphere Re 100 D/h 8: C_d {:.4} ({:+.2} %), wake {:.3} D, {:.1} s",
+        report.cd,
+        100.0 * error,
+        report.wake_length,
+        report.wall_s
+    );
     assert!(report.steady);
-    assert!(error.abs() < float(r, "tolerance_ci"), "C_d = {}", report.cd);
-    assert!(report.wake_length > 0.3, "a recirculation bubble exists at Re 100");
+    assert!(
+        error.abs() < float(r, "tolerance_ci"),
+        "C_d = {}",
+        report.cd
+    );
+    assert!(
+        report.wake_length > 0.3,
+        "a recirculation bubble exists at Re 100"
+    );
 }
 
 /// Bad set-ups are refused with the parameter named.
@@ -110,17 +162,35 @@ fn spheres_near_walls_are_stable_and_crossing_bodies_refused() {
     let bcs = BoundaryConditions::periodic().with_both(Axis::Z, VelocityBc::no_slip());
     let params = FluidParams {
         viscosity: 0.1,
-        mean_flow: Some(MeanFlowControl { axis: Axis::X, bulk_velocity: 1.0 }),
-        time_step: ibm::TimeStepControl::Adaptive { cfl: 0.5, fourier: 0.15, max_dt: f64::INFINITY },
+        mean_flow: Some(MeanFlowControl {
+            axis: Axis::X,
+            bulk_velocity: 1.0,
+        }),
+        time_step: ibm::TimeStepControl::Adaptive {
+            cfl: 0.5,
+            fourier: 0.15,
+            max_dt: f64::INFINITY,
+        },
         ..Default::default()
     };
     let build = |z: f64| -> ibm::Result<Fluid> {
         let mut fluid = Fluid::new(grid.clone(), bcs.clone(), params.clone())?;
-        let body = Body { shape: Shape::Sphere { radius: 4.0 }, centre: [16.1, 8.0, z], motion: Motion::Fixed };
-        fluid.set_immersed(ImmersedBoundaries::new(&grid, vec![body], ForcingParams::default())?)?;
+        let body = Body {
+            shape: Shape::Sphere { radius: 4.0 },
+            centre: [16.1, 8.0, z],
+            motion: Motion::Fixed,
+        };
+        fluid.set_immersed(ImmersedBoundaries::new(
+            &grid,
+            vec![body],
+            ForcingParams::default(),
+        )?)?;
         Ok(fluid)
     };
-    let e = build(3.5).err().expect("the sphere crosses the wall").to_string();
+    let e = build(3.5)
+        .err()
+        .expect("the sphere crosses the wall")
+        .to_string();
     assert!(e.contains("may not cross"), "{e}");
     let mut fluid = build(5.0).expect("one cell from the wall");
     fluid.set_velocity(|a, _| if a == Axis::X { 1.0 } else { 0.0 });
@@ -130,7 +200,10 @@ fn spheres_near_walls_are_stable_and_crossing_bodies_refused() {
     let ib = fluid.immersed().unwrap();
     let f = ib.loads()[0].force;
     let divergence = ibm::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid());
-    eprintln!("near-wall sphere: F = {f:?}, slip {:.3e}, divergence {divergence:.1e}", ib.max_slip);
+    eprintln!(
+        "near-wall sphere: F = {f:?}, slip {:.3e}, divergence {divergence:.1e}",
+        ib.max_slip
+    );
     assert!(f.iter().all(|v| v.is_finite()) && f[0] > 0.0);
     assert!(divergence < 1e-12, "{divergence}");
     assert!(ib.max_slip < 0.1, "marker slip {}", ib.max_slip);

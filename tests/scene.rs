@@ -46,8 +46,14 @@ loads_every = 1
 fn restart_from_a_checkpoint_reproduces_a_continuous_run() {
     let base = scratch("restart");
     let (a, b) = (base.join("continuous"), base.join("split"));
-    let continuous = Scene::parse(&scene_text(20, &a, 0), &base).unwrap().run(None, |_, _| {}).unwrap();
-    let first = Scene::parse(&scene_text(10, &b, 0), &base).unwrap().run(None, |_, _| {}).unwrap();
+    let continuous = Scene::parse(&scene_text(20, &a, 0), &base)
+        .unwrap()
+        .run(None, |_, _| {})
+        .unwrap();
+    let first = Scene::parse(&scene_text(10, &b, 0), &base)
+        .unwrap()
+        .run(None, |_, _| {})
+        .unwrap();
     assert_eq!(first.steps, 10);
     let second = Scene::parse(&scene_text(20, &b, 0), &base)
         .unwrap()
@@ -57,9 +63,16 @@ fn restart_from_a_checkpoint_reproduces_a_continuous_run() {
     assert_eq!(second.time.to_bits(), continuous.time.to_bits());
     assert_eq!(second.loads, continuous.loads);
     let fields = |p: &Path| std::fs::read(p).unwrap();
-    assert!(fields(&second.checkpoint) == fields(&continuous.checkpoint), "checkpoints differ");
+    assert!(
+        fields(&second.checkpoint) == fields(&continuous.checkpoint),
+        "checkpoints differ"
+    );
     let rows = |d: &Path| std::fs::read_to_string(d.join("loads.csv")).unwrap();
-    assert_eq!(rows(&a), rows(&b), "the split run's loads.csv continues the series");
+    assert_eq!(
+        rows(&a),
+        rows(&b),
+        "the split run's loads.csv continues the series"
+    );
     assert_eq!(rows(&a).lines().count(), 21);
 }
 
@@ -67,14 +80,21 @@ fn restart_from_a_checkpoint_reproduces_a_continuous_run() {
 #[test]
 fn vtk_snapshots_are_complete() {
     let base = scratch("vtk");
-    let r = Scene::parse(&scene_text(4, &base, 2), &base).unwrap().run(None, |_, _| {}).unwrap();
+    let r = Scene::parse(&scene_text(4, &base, 2), &base)
+        .unwrap()
+        .run(None, |_, _| {})
+        .unwrap();
     assert_eq!(r.vtk_files, 2);
     let bytes = std::fs::read(base.join("flow_00000004.vtk")).unwrap();
     let text = String::from_utf8_lossy(&bytes);
     assert!(text.contains("DIMENSIONS 32 16 16") && text.contains("VECTORS velocity double"));
     let cells = 32 * 16 * 16;
     // Header + 1 scalar and 3 vector doubles per cell + separators.
-    assert!(bytes.len() > 4 * 8 * cells && bytes.len() < 4 * 8 * cells + 400, "{}", bytes.len());
+    assert!(
+        bytes.len() > 4 * 8 * cells && bytes.len() < 4 * 8 * cells + 400,
+        "{}",
+        bytes.len()
+    );
 }
 
 /// Unknown keys, unknown values and out-of-range parameters are named.
@@ -84,15 +104,28 @@ fn bad_scenes_name_the_key_and_the_allowed_values() {
     let good = scene_text(1, &base, 0);
     let typo = good.replace("viscosity = 0.02", "viscousity = 0.02");
     let e = Scene::parse(&typo, &base).err().unwrap().to_string();
-    assert!(e.contains("viscousity") && e.contains("expected one of"), "{e}");
+    assert!(
+        e.contains("viscousity") && e.contains("expected one of"),
+        "{e}"
+    );
     let value = good.replace("\"outflow\"", "\"exit\"");
     let e = Scene::parse(&value, &base).err().unwrap().to_string();
     assert!(e.contains("exit") && e.contains("free-slip"), "{e}");
     let negative = good.replace("viscosity = 0.02", "viscosity = -0.02");
-    let e = Scene::parse(&negative, &base).unwrap().build().err().unwrap().to_string();
+    let e = Scene::parse(&negative, &base)
+        .unwrap()
+        .build()
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("viscosity") && e.contains("> 0"), "{e}");
     let outside = good.replace("centre = [2.6, 2.0, 2.05]", "centre = [9.0, 2.0, 2.05]");
-    let e = Scene::parse(&outside, &base).unwrap().build().err().unwrap().to_string();
+    let e = Scene::parse(&outside, &base)
+        .unwrap()
+        .build()
+        .err()
+        .unwrap()
+        .to_string();
     assert!(e.contains("body centre"), "{e}");
 }
 
@@ -100,7 +133,10 @@ fn bad_scenes_name_the_key_and_the_allowed_values() {
 #[test]
 fn example_scene_builds() {
     let text = include_str!("../examples/scenes/sphere_re100.toml");
-    let fluid = Scene::parse(text, Path::new("examples/scenes")).unwrap().build().unwrap();
+    let fluid = Scene::parse(text, Path::new("examples/scenes"))
+        .unwrap()
+        .build()
+        .unwrap();
     assert_eq!(fluid.grid().n, [96, 48, 48]);
     assert_eq!(fluid.immersed().unwrap().bodies().len(), 1);
 }

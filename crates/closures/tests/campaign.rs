@@ -24,7 +24,10 @@ fn miniature_drag_curve_campaign_writes_its_files_and_resumes() {
         out: out.clone(),
     };
     let points = drag_curve::run(&params, |_| {}).unwrap();
-    assert_eq!(points.iter().map(|p| p.re).collect::<Vec<_>>(), [20.0, 50.0]);
+    assert_eq!(
+        points.iter().map(|p| p.re).collect::<Vec<_>>(),
+        [20.0, 50.0]
+    );
     for file in ["results.csv", "results.json", "drag_curve.svg", "report.md"] {
         assert!(out.join(file).metadata().unwrap().len() > 100, "{file}");
     }
@@ -49,7 +52,10 @@ fn miniature_drag_curve_campaign_writes_its_files_and_resumes() {
         let re: f64 = row[col("re")].parse().unwrap();
         let cd: f64 = row[col("cd")].parse().unwrap();
         let sn: f64 = row[col("schiller-naumann")].parse().unwrap();
-        eprintln!("Re {re}: C_d {cd:.4} vs Schiller–Naumann {sn:.4} ({:+.1} %)", 100.0 * (cd / sn - 1.0));
+        eprintln!(
+            "Re {re}: C_d {cd:.4} vs Schiller–Naumann {sn:.4} ({:+.1} %)",
+            100.0 * (cd / sn - 1.0)
+        );
         assert!((cd / sn - 1.0).abs() < BAND, "Re {re}: C_d {cd} vs {sn}");
     }
     let svg = std::fs::read_to_string(out.join("drag_curve.svg")).unwrap();
@@ -82,7 +88,8 @@ fn random_array_fit_recovers_a_known_law() {
         for phi in [0.1, 0.2, 0.3, 0.4, 0.5] {
             for re in [0.0, 10.0, 20.0, 50.0, 100.0, 200.0] {
                 for realisation in 1..=3 {
-                    let f_total = TennetiForm.value(re, phi, &truth) * (1.0 + noise.sample(&mut rng));
+                    let f_total =
+                        TennetiForm.value(re, phi, &truth) * (1.0 + noise.sample(&mut rng));
                     runs.push(ArrayRun {
                         kind: ArrayKind::Random,
                         phi,
@@ -100,8 +107,16 @@ fn random_array_fit_recovers_a_known_law() {
             }
         }
         let fit = fit_random_arrays(&runs).unwrap();
-        for ((name, v), (se, t)) in fit.names.iter().zip(&fit.parameters).zip(fit.standard_errors.iter().zip(truth)) {
-            assert!((v - t).abs() < 3.0 * se, "seed {seed}: {name} = {v} ± {se}, truth {t}");
+        for ((name, v), (se, t)) in fit
+            .names
+            .iter()
+            .zip(&fit.parameters)
+            .zip(fit.standard_errors.iter().zip(truth))
+        {
+            assert!(
+                (v - t).abs() < 3.0 * se,
+                "seed {seed}: {name} = {v} ± {se}, truth {t}"
+            );
         }
         runs[0].kind = ArrayKind::Sc;
         assert!(fit_random_arrays(&runs).is_err());
@@ -130,11 +145,26 @@ fn miniature_sc_array_sweep_writes_its_files() {
     assert_eq!(r.points.len(), 2);
     let stokes = &r.points[0];
     let k = stokes.reference_k.expect("Zick & Homsy at c = 0.125");
-    eprintln!("SC 0.125 D/h {:.2}: K {:.4} vs {k} ({:+.1} %)", stokes.d_over_dx, stokes.f_total, 100.0 * (stokes.f_total / k - 1.0));
-    assert!((stokes.f_total / k - 1.0).abs() < 0.2, "K = {}", stokes.f_total);
+    eprintln!(
+        "SC 0.125 D/h {:.2}: K {:.4} vs {k} ({:+.1} %)",
+        stokes.d_over_dx,
+        stokes.f_total,
+        100.0 * (stokes.f_total / k - 1.0)
+    );
+    assert!(
+        (stokes.f_total / k - 1.0).abs() < 0.2,
+        "K = {}",
+        stokes.f_total
+    );
     assert!(r.points[1].f_drag > stokes.f_drag, "drag rises with Re");
     assert!(r.fit.is_none() && r.fit_note.is_some());
-    for file in ["runs.json", "results.csv", "results.json", "arrays.svg", "report.md"] {
+    for file in [
+        "runs.json",
+        "results.csv",
+        "results.json",
+        "arrays.svg",
+        "report.md",
+    ] {
         assert!(out.join(file).exists(), "{file}");
     }
 }
@@ -147,7 +177,13 @@ fn resolution_estimate_recovers_a_known_error_model() {
     use closures::campaign::drag_curve::estimate_resolution;
     let cd = |n: f64| 1.7 * (1.0 + 2.0 * n.powf(-2.3));
     let (n, estimate, range) = estimate_resolution([cd(6.0), cd(8.0)], 0.01);
-    assert_eq!(n, 12.0, "2·10^-2.3 = 0.01002 misses 1 %, 2·12^-2.3 = 0.0065 meets it");
-    assert!((estimate - 2.0 * 12f64.powf(-2.3)).abs() < 1e-12, "{estimate}");
+    assert_eq!(
+        n, 12.0,
+        "2·10^-2.3 = 0.01002 misses 1 %, 2·12^-2.3 = 0.0065 meets it"
+    );
+    assert!(
+        (estimate - 2.0 * 12f64.powf(-2.3)).abs() < 1e-12,
+        "{estimate}"
+    );
     assert!(range[0] <= estimate && estimate <= range[1], "{range:?}");
 }

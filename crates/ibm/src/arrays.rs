@@ -22,17 +22,41 @@ pub fn read_positions(path: &std::path::Path) -> Result<Lattice, Box<dyn std::er
     let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mut centres = Vec::new();
     let mut radius = None;
-    for (n, line) in text.lines().enumerate().skip(1).filter(|(_, l)| !l.trim().is_empty()) {
+    for (n, line) in text
+        .lines()
+        .enumerate()
+        .skip(1)
+        .filter(|(_, l)| !l.trim().is_empty())
+    {
         let v: Vec<f64> = line
             .split(',')
             .map(|x| x.trim().parse::<f64>())
             .collect::<Result<_, _>>()
-            .map_err(|e| format!("{} line {}: {e} (expected x,y,z,radius)", path.display(), n + 1))?;
+            .map_err(|e| {
+                format!(
+                    "{} line {}: {e} (expected x,y,z,radius)",
+                    path.display(),
+                    n + 1
+                )
+            })?;
         if v.len() != 4 {
-            return Err(format!("{} line {}: {} values (expected x,y,z,radius)", path.display(), n + 1, v.len()).into());
+            return Err(format!(
+                "{} line {}: {} values (expected x,y,z,radius)",
+                path.display(),
+                n + 1,
+                v.len()
+            )
+            .into());
         }
         if radius.is_some_and(|r: f64| (r - v[3]).abs() > 1e-9 * r) {
-            return Err(format!("{} line {}: radius {} differs from {} (equal spheres only)", path.display(), n + 1, v[3], radius.unwrap()).into());
+            return Err(format!(
+                "{} line {}: radius {} differs from {} (equal spheres only)",
+                path.display(),
+                n + 1,
+                v[3],
+                radius.unwrap()
+            )
+            .into());
         }
         radius = Some(v[3]);
         centres.push([v[0], v[1], v[2]]);
@@ -178,14 +202,20 @@ pub fn periodic_array(
                 return Err(format!("positions: {} spheres of radius {radius}: need at least one sphere of radius > 0", centres.len()).into());
             }
             let box_length = (centres.len() as f64 * 4.0 / 3.0 * PI * radius.powi(3) / phi).cbrt();
-            if let Some(c) = centres.iter().find(|c| c.iter().any(|&v| !(0.0..box_length).contains(&v))) {
+            if let Some(c) = centres
+                .iter()
+                .find(|c| c.iter().any(|&v| !(0.0..box_length).contains(&v)))
+            {
                 return Err(format!(
                     "positions: centre {c:?} lies outside the periodic cube [0, {box_length:.6}) in which {} spheres of radius {radius} fill phi = {phi}",
                     centres.len()
                 )
                 .into());
             }
-            (centres.iter().map(|c| c.map(|v| v / box_length)).collect(), 2.0 * radius / box_length)
+            (
+                centres.iter().map(|c| c.map(|v| v / box_length)).collect(),
+                2.0 * radius / box_length,
+            )
         }
         Lattice::Square => (cubic_sites(lattice.clone()), (4.0 * phi / PI).sqrt()),
         _ => {

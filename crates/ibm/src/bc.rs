@@ -459,7 +459,10 @@ fn fill_periodic(field: &mut Field, axis: Axis) {
         let plane = field.stride()[2];
         let data = field.data_mut();
         for m in 1..=g {
-            for (dst, src) in [(-m, (n - m).rem_euclid(n)), (n - 1 + m, (m - 1).rem_euclid(n))] {
+            for (dst, src) in [
+                (-m, (n - m).rem_euclid(n)),
+                (n - 1 + m, (m - 1).rem_euclid(n)),
+            ] {
                 let (dst, src) = ((dst + g) as usize * plane, (src + g) as usize * plane);
                 data.copy_within(src..src + plane, dst);
             }

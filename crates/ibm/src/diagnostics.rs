@@ -99,7 +99,9 @@ pub fn batch_mean_ci95(times: &[f64], values: &[f64], edges: &[f64]) -> (f64, f6
 
 /// Two-sided 95 % quantile of Student's t distribution with `dof` degrees of freedom.
 fn student_t_975(dof: usize) -> f64 {
-    const TABLE: [f64; 10] = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228];
+    const TABLE: [f64; 10] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+    ];
     match dof {
         0 => f64::INFINITY,
         1..=10 => TABLE[dof - 1],
@@ -118,7 +120,10 @@ mod tests {
     fn signal_statistics_of_a_sine() {
         let times: Vec<f64> = (0..4000).map(|i| i as f64 * 0.01).collect();
         let f = 0.2;
-        let values: Vec<f64> = times.iter().map(|t| 1.5 + 0.3 * (2.0 * std::f64::consts::PI * f * t).sin()).collect();
+        let values: Vec<f64> = times
+            .iter()
+            .map(|t| 1.5 + 0.3 * (2.0 * std::f64::consts::PI * f * t).sin())
+            .collect();
         let centred: Vec<f64> = values.iter().map(|v| v - 1.5).collect();
         let crossings = upward_crossings(&times, &centred);
         let period = (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
@@ -126,6 +131,8 @@ mod tests {
         let (mean, ci) = batch_mean_ci95(&times, &values, &crossings);
         assert!((mean - 1.5).abs() < 1e-4 && ci < 1e-3, "{mean} ± {ci}");
         assert!((time_mean(&times, &values) - 1.5).abs() < 2e-3);
-        assert!(batch_mean_ci95(&times, &values, &[0.0, 39.0]).1.is_infinite());
+        assert!(batch_mean_ci95(&times, &values, &[0.0, 39.0])
+            .1
+            .is_infinite());
     }
 }

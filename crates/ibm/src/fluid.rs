@@ -395,7 +395,9 @@ impl Fluid {
     /// initial condition), then apply the boundary conditions.
     pub fn set_velocity_fields(&mut self, velocity: &[Field; 3]) {
         for c in 0..3 {
-            self.velocity[c].data_mut().copy_from_slice(velocity[c].data());
+            self.velocity[c]
+                .data_mut()
+                .copy_from_slice(velocity[c].data());
         }
         self.fill_ghosts();
         self.velocity_replaced();

@@ -107,19 +107,30 @@ impl IsolatedSetup {
             return Err(invalid("re", self.re, "Re > 0, finite"));
         }
         if !(self.d_over_dx >= 4.0 && self.d_over_dx.is_finite()) {
-            return Err(invalid("d_over_dx", self.d_over_dx, ">= 4 cells per diameter"));
+            return Err(invalid(
+                "d_over_dx",
+                self.d_over_dx,
+                ">= 4 cells per diameter",
+            ));
         }
         let lateral_axes = if self.body == BodyKind::Sphere { 2 } else { 1 };
         for a in 0..=lateral_axes {
             if !(self.domain[a] >= 3.0 && self.domain[a].is_finite()) {
-                return Err(invalid("domain", format!("{:?}", self.domain), "every extent >= 3 diameters"));
+                return Err(invalid(
+                    "domain",
+                    format!("{:?}", self.domain),
+                    "every extent >= 3 diameters",
+                ));
             }
         }
         if !(self.upstream >= 1.5 && self.upstream <= self.domain[0] - 1.5) {
             return Err(invalid(
                 "upstream",
                 self.upstream,
-                format!("1.5 <= upstream <= L_x - 1.5 = {} diameters", self.domain[0] - 1.5),
+                format!(
+                    "1.5 <= upstream <= L_x - 1.5 = {} diameters",
+                    self.domain[0] - 1.5
+                ),
             ));
         }
         if !(self.cfl > 0.0 && self.cfl <= 1.0) {
@@ -133,7 +144,11 @@ impl IsolatedSetup {
             ));
         }
         if !(0.0..1.0).contains(&self.subcell_offset) {
-            return Err(invalid("subcell_offset", self.subcell_offset, "0 <= offset < 1 cell"));
+            return Err(invalid(
+                "subcell_offset",
+                self.subcell_offset,
+                "0 <= offset < 1 cell",
+            ));
         }
         if !(self.steady_tolerance > 0.0) {
             return Err(invalid("steady_tolerance", self.steady_tolerance, "> 0"));
@@ -239,7 +254,11 @@ impl IsolatedBody {
             Lateral::Periodic => VelocityBc::Periodic,
         };
         let mut bcs = BoundaryConditions::periodic()
-            .with(Axis::X, Side::Low, VelocityBc::Inflow(InflowProfile::Uniform([1.0, 0.0, 0.0])))
+            .with(
+                Axis::X,
+                Side::Low,
+                VelocityBc::Inflow(InflowProfile::Uniform([1.0, 0.0, 0.0])),
+            )
             .with(Axis::X, Side::High, VelocityBc::ConvectiveOutflow)
             .with_both(Axis::Y, lateral.clone());
         if !two_d {
@@ -271,8 +290,16 @@ impl IsolatedBody {
         } else {
             Shape::Sphere { radius: 0.5 }
         };
-        let body = Body { shape, centre, motion: Motion::Fixed };
-        fluid.set_immersed(ImmersedBoundaries::new(&grid, vec![body], ForcingParams::default())?)?;
+        let body = Body {
+            shape,
+            centre,
+            motion: Motion::Fixed,
+        };
+        fluid.set_immersed(ImmersedBoundaries::new(
+            &grid,
+            vec![body],
+            ForcingParams::default(),
+        )?)?;
         // Uniform stream plus a small cross-flow puff one diameter behind the body: it breaks
         // the mirror symmetry so an unstable wake starts shedding within a few D/U instead
         // of waiting for round-off, and it is washed out of a stable one.
@@ -286,7 +313,11 @@ impl IsolatedBody {
             }
             Axis::Z => 0.0,
         });
-        Ok(IsolatedBody { setup, fluid, centre })
+        Ok(IsolatedBody {
+            setup,
+            fluid,
+            centre,
+        })
     }
 
     pub fn setup(&self) -> &IsolatedSetup {
@@ -352,7 +383,9 @@ impl IsolatedBody {
                 continue;
             }
             // Coefficients one D/U ago.
-            let back = record.partition_point(|(s, _)| *s <= t - 1.0).saturating_sub(1);
+            let back = record
+                .partition_point(|(s, _)| *s <= t - 1.0)
+                .saturating_sub(1);
             let old = record[back].1;
             let scale = c[0].abs().max(1e-12);
             residual = (c[0] - old[0]).abs() / scale;
@@ -403,13 +436,25 @@ impl IsolatedBody {
     pub fn wake_length(&self) -> f64 {
         let grid = self.fluid.grid();
         let u = &self.fluid.velocity()[0];
-        let kernel = self.fluid.immersed().expect("set at construction").params.kernel;
+        let kernel = self
+            .fluid
+            .immersed()
+            .expect("set at construction")
+            .params
+            .kernel;
         let periodic = Axis::ALL.map(|a| self.fluid.boundary_conditions().is_periodic(a));
         let rear = self.centre[0] + 0.5;
         let step = 0.25 * grid.h;
         let end = grid.lengths()[0] - 3.0 * grid.h;
         let sample = |x: f64| {
-            immersed::interpolate(grid, kernel, u, Location::Face(Axis::X), [x, self.centre[1], self.centre[2]], periodic)
+            immersed::interpolate(
+                grid,
+                kernel,
+                u,
+                Location::Face(Axis::X),
+                [x, self.centre[1], self.centre[2]],
+                periodic,
+            )
         };
         // The kernel smears the body over ~1.5h: the reversed flow must start within 2h.
         let mut x = rear;
@@ -430,7 +475,11 @@ impl IsolatedBody {
             previous = (x, v);
             x += step;
         }
-        if reversed { x - rear } else { 0.0 }
+        if reversed {
+            x - rear
+        } else {
+            0.0
+        }
     }
 }
 
@@ -445,7 +494,10 @@ fn unsteady_statistics(
     let t_end = record.last().map(|r| r.0).unwrap_or(0.0);
     let half = &record[record.partition_point(|r| r.0 < 0.5 * t_end)..];
     let series = |w: &[(f64, [f64; 3])], i: usize| -> (Vec<f64>, Vec<f64>) {
-        (w.iter().map(|r| r.0).collect(), w.iter().map(|r| r.1[i]).collect())
+        (
+            w.iter().map(|r| r.0).collect(),
+            w.iter().map(|r| r.1[i]).collect(),
+        )
     };
     let spread = |i: usize| {
         let (t, v) = series(half, i);
@@ -477,6 +529,15 @@ fn unsteady_statistics(
         let hi = t.partition_point(|&s| s <= window[1]);
         diagnostics::time_mean(&t[lo..hi], &v[lo..hi])
     };
-    let (lo, hi) = centred.iter().fold((0.0f64, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
-    (cd, ci, [mean_over_window(1), mean_over_window(2)], 0.5 * (hi - lo), st, Some(window))
+    let (lo, hi) = centred
+        .iter()
+        .fold((0.0f64, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+    (
+        cd,
+        ci,
+        [mean_over_window(1), mean_over_window(2)],
+        0.5 * (hi - lo),
+        st,
+        Some(window),
+    )
 }

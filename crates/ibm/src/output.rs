@@ -40,7 +40,10 @@ impl Fluid {
     /// Continue from a checkpoint written by [`Fluid::save_checkpoint`] for the same grid.
     /// Parameters, boundary conditions and bodies come from this flow, not the file.
     pub fn load_checkpoint(&mut self, path: &Path) -> Result<()> {
-        let bad = |reason: String| Error::Checkpoint { path: path.display().to_string(), reason };
+        let bad = |reason: String| Error::Checkpoint {
+            path: path.display().to_string(),
+            reason,
+        };
         let file = std::fs::File::open(path).map_err(|e| io(path, e))?;
         let mut r = BufReader::new(file);
         let mut header = String::new();
@@ -51,29 +54,53 @@ impl Fluid {
         }
         let pairs: std::collections::HashMap<&str, &str> =
             words.filter_map(|w| w.split_once('=')).collect();
-        let get = |key: &str| pairs.get(key).copied().ok_or_else(|| bad(format!("header lacks `{key}`")));
+        let get = |key: &str| {
+            pairs
+                .get(key)
+                .copied()
+                .ok_or_else(|| bad(format!("header lacks `{key}`")))
+        };
         let number = |key: &str| -> Result<f64> {
-            get(key)?.parse().map_err(|_| bad(format!("`{key}` is not a number")))
+            get(key)?
+                .parse()
+                .map_err(|_| bad(format!("`{key}` is not a number")))
         };
         if get("version")? != CHECKPOINT_VERSION.to_string() {
-            return Err(bad(format!("version {} (this build reads {CHECKPOINT_VERSION})", get("version")?)));
+            return Err(bad(format!(
+                "version {} (this build reads {CHECKPOINT_VERSION})",
+                get("version")?
+            )));
         }
         let g = &self.grid;
         let expected = format!("{},{},{}", g.n[0], g.n[1], g.n[2]);
-        if get("n")? != expected || get("ghost")? != g.ghost.to_string() || (number("h")? - g.h).abs() > 1e-12 * g.h {
+        if get("n")? != expected
+            || get("ghost")? != g.ghost.to_string()
+            || (number("h")? - g.h).abs() > 1e-12 * g.h
+        {
             return Err(bad(format!(
                 "grid n={} ghost={} h={} does not match this run's n={expected} ghost={} h={:e}",
-                get("n")?, get("ghost")?, get("h")?, g.ghost, g.h
+                get("n")?,
+                get("ghost")?,
+                get("h")?,
+                g.ghost,
+                g.h
             )));
         }
         let time = number("time")?;
-        let steps = get("steps")?.parse().map_err(|_| bad("`steps` is not an integer".into()))?;
+        let steps = get("steps")?
+            .parse()
+            .map_err(|_| bad("`steps` is not an integer".into()))?;
         let driving_force = number("driving_force")?;
         let bulk_before_correction = number("bulk_before_correction")?;
         let mut bytes = [0u8; 8];
-        for field in self.velocity.iter_mut().chain(std::iter::once(&mut self.pressure)) {
+        for field in self
+            .velocity
+            .iter_mut()
+            .chain(std::iter::once(&mut self.pressure))
+        {
             for v in field.data_mut() {
-                r.read_exact(&mut bytes).map_err(|e| bad(format!("truncated data ({e})")))?;
+                r.read_exact(&mut bytes)
+                    .map_err(|e| bad(format!("truncated data ({e})")))?;
                 *v = f64::from_le_bytes(bytes);
             }
         }
@@ -108,7 +135,11 @@ pub fn write_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
         let two_d = grid.is_two_dimensional();
         for_cells(grid.n, |i, j, k| {
             for c in Axis::ALL {
-                let value = if two_d && c == Axis::Z { 0.0 } else { centre_value(&vel[c.index()], c, [i, j, k]) };
+                let value = if two_d && c == Axis::Z {
+                    0.0
+                } else {
+                    centre_value(&vel[c.index()], c, [i, j, k])
+                };
                 w.write_all(&value.to_be_bytes())?;
             }
             Ok(())
@@ -126,7 +157,10 @@ fn centre_value(field: &Field, axis: Axis, [i, j, k]: [isize; 3]) -> f64 {
     0.5 * (field.at(i, j, k) + field.at(lower[0], lower[1], lower[2]))
 }
 
-fn for_cells(n: [usize; 3], mut f: impl FnMut(isize, isize, isize) -> std::io::Result<()>) -> std::io::Result<()> {
+fn for_cells(
+    n: [usize; 3],
+    mut f: impl FnMut(isize, isize, isize) -> std::io::Result<()>,
+) -> std::io::Result<()> {
     for k in 0..n[2] as isize {
         for j in 0..n[1] as isize {
             for i in 0..n[0] as isize {
@@ -160,17 +194,29 @@ impl LoadsWriter {
         if !exists {
             writeln!(out, "step,time,body,fx,fy,fz,tx,ty,tz").map_err(|e| io(path, e))?;
         }
-        Ok(LoadsWriter { path: path.to_path_buf(), out })
+        Ok(LoadsWriter {
+            path: path.to_path_buf(),
+            out,
+        })
     }
 
     /// Append the current loads of every body.
     pub fn record(&mut self, fluid: &Fluid) -> Result<()> {
-        let Some(ib) = fluid.immersed() else { return Ok(()) };
+        let Some(ib) = fluid.immersed() else {
+            return Ok(());
+        };
         for (b, l) in ib.loads().iter().enumerate() {
             writeln!(
                 self.out,
                 "{},{:e},{b},{:e},{:e},{:e},{:e},{:e},{:e}",
-                fluid.steps(), fluid.time(), l.force[0], l.force[1], l.force[2], l.torque[0], l.torque[1], l.torque[2]
+                fluid.steps(),
+                fluid.time(),
+                l.force[0],
+                l.force[1],
+                l.force[2],
+                l.torque[0],
+                l.torque[1],
+                l.torque[2]
             )
             .map_err(|e| io(&self.path, e))?;
         }

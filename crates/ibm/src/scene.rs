@@ -106,7 +106,9 @@ pub enum FaceSpec {
         velocity: [f64; 3],
     },
     FreeSlip,
-    Inflow { velocity: [f64; 3] },
+    Inflow {
+        velocity: [f64; 3],
+    },
     Outflow,
 }
 
@@ -194,7 +196,11 @@ fn default_fourier() -> f64 {
 
 impl Default for TimeSpec {
     fn default() -> Self {
-        TimeSpec { cfl: default_cfl(), fourier: default_fourier(), dt: None }
+        TimeSpec {
+            cfl: default_cfl(),
+            fourier: default_fourier(),
+            dt: None,
+        }
     }
 }
 
@@ -226,7 +232,11 @@ fn default_retraction() -> f64 {
 
 impl Default for ForcingSpec {
     fn default() -> Self {
-        ForcingSpec { kernel: KernelSpec::default(), corrections: default_corrections(), retraction: default_retraction() }
+        ForcingSpec {
+            kernel: KernelSpec::default(),
+            corrections: default_corrections(),
+            retraction: default_retraction(),
+        }
     }
 }
 
@@ -263,7 +273,10 @@ fn default_max_steps() -> u64 {
 
 impl Default for StopSpec {
     fn default() -> Self {
-        StopSpec { end_time: None, max_steps: default_max_steps() }
+        StopSpec {
+            end_time: None,
+            max_steps: default_max_steps(),
+        }
     }
 }
 
@@ -289,7 +302,12 @@ fn one() -> u64 {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        OutputSpec { directory: default_directory(), vtk_every: 0, loads_every: 1, checkpoint_every: 0 }
+        OutputSpec {
+            directory: default_directory(),
+            vtk_every: 0,
+            loads_every: 1,
+            checkpoint_every: 0,
+        }
     }
 }
 
@@ -330,7 +348,10 @@ impl Scene {
         let text = std::fs::read_to_string(path).map_err(|e| io(path, e))?;
         let base = path.parent().unwrap_or(Path::new("."));
         Self::parse(&text, base).map_err(|e| match e {
-            Error::Io { message, .. } => Error::Io { path: path.display().to_string(), message },
+            Error::Io { message, .. } => Error::Io {
+                path: path.display().to_string(),
+                message,
+            },
             e => e,
         })
     }
@@ -348,16 +369,28 @@ impl Scene {
                 if both.is_some() && one.is_some() {
                     return Err(invalid(
                         "boundaries",
-                        format!("both `{}` and `{}_{}`", axis.name(), axis.name(), if side == Side::Low { "low" } else { "high" }),
+                        format!(
+                            "both `{}` and `{}_{}`",
+                            axis.name(),
+                            axis.name(),
+                            if side == Side::Low { "low" } else { "high" }
+                        ),
                         "one entry per face",
                     ));
                 }
-                let spec = one.as_ref().or(both.as_ref()).unwrap_or(&FaceSpec::Periodic);
+                let spec = one
+                    .as_ref()
+                    .or(both.as_ref())
+                    .unwrap_or(&FaceSpec::Periodic);
                 let bc = match spec {
                     FaceSpec::Periodic => VelocityBc::Periodic,
-                    FaceSpec::Wall { velocity } => VelocityBc::Wall { velocity: *velocity },
+                    FaceSpec::Wall { velocity } => VelocityBc::Wall {
+                        velocity: *velocity,
+                    },
                     FaceSpec::FreeSlip => VelocityBc::FreeSlip,
-                    FaceSpec::Inflow { velocity } => VelocityBc::Inflow(InflowProfile::Uniform(*velocity)),
+                    FaceSpec::Inflow { velocity } => {
+                        VelocityBc::Inflow(InflowProfile::Uniform(*velocity))
+                    }
                     FaceSpec::Outflow => VelocityBc::ConvectiveOutflow,
                 };
                 bcs = bcs.with(axis, side, bc);
@@ -372,7 +405,9 @@ impl Scene {
             let nonzero = |v: Option<[f64; 3]>| v.filter(|v| *v != [0.0; 3]);
             let motion = match (nonzero(b.angular_velocity), nonzero(b.velocity)) {
                 (None, None) => Motion::Fixed,
-                (Some(w), None) => Motion::Rotating { angular_velocity: w },
+                (Some(w), None) => Motion::Rotating {
+                    angular_velocity: w,
+                },
                 (None, Some(v)) => Motion::Translating { velocity: v },
                 (Some(_), Some(_)) => {
                     return Err(invalid(
@@ -424,10 +459,17 @@ impl Scene {
                 DiffusionSpec::CrankNicolson => Diffusion::CrankNicolson,
             },
             body_force: f.body_force,
-            mean_flow: f.mean_flow.map(|m| MeanFlowControl { axis: m.axis.into(), bulk_velocity: m.bulk_velocity }),
+            mean_flow: f.mean_flow.map(|m| MeanFlowControl {
+                axis: m.axis.into(),
+                bulk_velocity: m.bulk_velocity,
+            }),
             time_step: match self.time.dt {
                 Some(dt) => TimeStepControl::Fixed(dt),
-                None => TimeStepControl::Adaptive { cfl: self.time.cfl, fourier: self.time.fourier, max_dt: f64::INFINITY },
+                None => TimeStepControl::Adaptive {
+                    cfl: self.time.cfl,
+                    fourier: self.time.fourier,
+                    max_dt: f64::INFINITY,
+                },
             },
             ..Default::default()
         };
@@ -452,7 +494,11 @@ impl Scene {
 
     /// Run the scene, optionally continuing from a checkpoint, writing the outputs as
     /// it goes; `progress(step, time)` is called after every step.
-    pub fn run(&self, restart: Option<&Path>, mut progress: impl FnMut(u64, f64)) -> Result<SceneReport> {
+    pub fn run(
+        &self,
+        restart: Option<&Path>,
+        mut progress: impl FnMut(u64, f64),
+    ) -> Result<SceneReport> {
         let start = Instant::now();
         let mut fluid = self.build()?;
         if let Some(path) = restart {
@@ -488,7 +534,21 @@ impl Scene {
         fluid.save_checkpoint(&checkpoint)?;
         let loads = fluid
             .immersed()
-            .map(|ib| ib.loads().iter().map(|l| [l.force[0], l.force[1], l.force[2], l.torque[0], l.torque[1], l.torque[2]]).collect())
+            .map(|ib| {
+                ib.loads()
+                    .iter()
+                    .map(|l| {
+                        [
+                            l.force[0],
+                            l.force[1],
+                            l.force[2],
+                            l.torque[0],
+                            l.torque[1],
+                            l.torque[2],
+                        ]
+                    })
+                    .collect()
+            })
             .unwrap_or_default();
         Ok(SceneReport {
             cells: fluid.grid().n,
@@ -515,9 +575,21 @@ fn read_positions(path: &Path) -> Result<Vec<Body>> {
             .split(',')
             .map(|v| v.trim().parse::<f64>())
             .collect::<std::result::Result<_, _>>()
-            .map_err(|e| io(path, format!("line {}: {e} (expected x,y,z,radius)", line_no + 1)))?;
+            .map_err(|e| {
+                io(
+                    path,
+                    format!("line {}: {e} (expected x,y,z,radius)", line_no + 1),
+                )
+            })?;
         if values.len() != 4 {
-            return Err(io(path, format!("line {}: {} values (expected x,y,z,radius)", line_no + 1, values.len())));
+            return Err(io(
+                path,
+                format!(
+                    "line {}: {} values (expected x,y,z,radius)",
+                    line_no + 1,
+                    values.len()
+                ),
+            ));
         }
         bodies.push(Body {
             shape: Shape::Sphere { radius: values[3] },

@@ -22,10 +22,24 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// Laws compared with random arrays (drag-only convention).
-pub const RANDOM_ARRAY_LAWS: [&str; 7] = ["beetstra", "tenneti", "tang", "hill-koch-ladd", "ergun", "wen-yu", "di-felice"];
+pub const RANDOM_ARRAY_LAWS: [&str; 7] = [
+    "beetstra",
+    "tenneti",
+    "tang",
+    "hill-koch-ladd",
+    "ergun",
+    "wen-yu",
+    "di-felice",
+];
 
 /// Zick & Homsy (1982), simple cubic, Stokes flow: (c, K).
-pub const ZICK_HOMSY_SC: [(f64, f64); 5] = [(0.001, 1.212), (0.027, 2.008), (0.064, 2.810), (0.125, 4.292), (0.216, 7.442)];
+pub const ZICK_HOMSY_SC: [(f64, f64); 5] = [
+    (0.001, 1.212),
+    (0.027, 2.008),
+    (0.064, 2.810),
+    (0.125, 4.292),
+    (0.216, 7.442),
+];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -98,10 +112,16 @@ impl ArraysParams {
     fn validate(&self) -> Result<()> {
         let bad = |m: String| Err(Error::Report(m));
         if self.phi.is_empty() || self.phi.iter().any(|&p| !(p > 0.0 && p < 0.6)) {
-            return bad(format!("--phi {:?}: one or more solid fractions in (0, 0.6)", self.phi));
+            return bad(format!(
+                "--phi {:?}: one or more solid fractions in (0, 0.6)",
+                self.phi
+            ));
         }
         if self.re.is_empty() || self.re.iter().any(|&r| !(r >= 0.0 && r.is_finite())) {
-            return bad(format!("--re {:?}: one or more Reynolds numbers >= 0", self.re));
+            return bad(format!(
+                "--re {:?}: one or more Reynolds numbers >= 0",
+                self.re
+            ));
         }
         if self.kind == ArrayKind::Random && (self.realisations == 0 || self.particles < 30) {
             return bad(format!(
@@ -140,29 +160,56 @@ pub fn run(params: &ArraysParams, mut progress: impl FnMut(Progress)) -> Result<
     std::fs::create_dir_all(&params.out)?;
     let runs_path = params.out.join("runs.json");
     let mut runs: Vec<ArrayRun> = if runs_path.exists() {
-        serde_json::from_str(&std::fs::read_to_string(&runs_path)?)
-            .map_err(|e| Error::Report(format!("{}: {e} (delete it to start afresh)", runs_path.display())))?
+        serde_json::from_str(&std::fs::read_to_string(&runs_path)?).map_err(|e| {
+            Error::Report(format!(
+                "{}: {e} (delete it to start afresh)",
+                runs_path.display()
+            ))
+        })?
     } else {
         Vec::new()
     };
     let cases = params.cases();
     for (index, &(phi, re, seed)) in cases.iter().enumerate() {
-        let label = format!("phi {phi}, Re {re}{}", seed.map_or(String::new(), |s| format!(", seed {s}")));
-        progress(Progress::Started { index, total: cases.len(), label: label.clone() });
+        let label = format!(
+            "phi {phi}, Re {re}{}",
+            seed.map_or(String::new(), |s| format!(", seed {s}"))
+        );
+        progress(Progress::Started {
+            index,
+            total: cases.len(),
+            label: label.clone(),
+        });
         let found = runs.iter().find(|r| {
-            r.kind == params.kind && same(r.phi, phi) && same(r.re, re) && r.seed == seed && same(r.d_over_dx.round(), params.d_over_dx.round())
+            r.kind == params.kind
+                && same(r.phi, phi)
+                && same(r.re, re)
+                && r.seed == seed
+                && same(r.d_over_dx.round(), params.d_over_dx.round())
         });
         if let Some(r) = found {
-            progress(Progress::Finished { label, skipped: true, wall_s: r.wall_s });
+            progress(Progress::Finished {
+                label,
+                skipped: true,
+                wall_s: r.wall_s,
+            });
             continue;
         }
         let lattice = match (params.kind, seed) {
             (ArrayKind::Sc, _) => Lattice::SimpleCubic,
             (ArrayKind::Fcc, _) => Lattice::FaceCentredCubic,
-            (ArrayKind::Random, s) => Lattice::Random { particles: params.particles, seed: s.unwrap_or(1) },
+            (ArrayKind::Random, s) => Lattice::Random {
+                particles: params.particles,
+                seed: s.unwrap_or(1),
+            },
         };
-        let r = periodic_array(lattice, phi, re, params.d_over_dx).map_err(|e| Error::Report(format!("{label}: {e}")))?;
-        progress(Progress::Finished { label, skipped: false, wall_s: r.wall_s });
+        let r = periodic_array(lattice, phi, re, params.d_over_dx)
+            .map_err(|e| Error::Report(format!("{label}: {e}")))?;
+        progress(Progress::Finished {
+            label,
+            skipped: false,
+            wall_s: r.wall_s,
+        });
         runs.push(ArrayRun {
             kind: params.kind,
             phi,
@@ -180,7 +227,12 @@ pub fn run(params: &ArraysParams, mut progress: impl FnMut(Progress)) -> Result<
     }
     let selected: Vec<ArrayRun> = runs
         .into_iter()
-        .filter(|r| r.kind == params.kind && cases.iter().any(|&(p, re, s)| same(r.phi, p) && same(r.re, re) && r.seed == s))
+        .filter(|r| {
+            r.kind == params.kind
+                && cases
+                    .iter()
+                    .any(|&(p, re, s)| same(r.phi, p) && same(r.re, re) && r.seed == s)
+        })
         .collect();
     let results = summarise(params.kind, &selected)?;
     write_outputs(&params.out, &results)?;
@@ -198,25 +250,43 @@ pub fn summarise(kind: ArrayKind, runs: &[ArrayRun]) -> Result<ArraysResults> {
     keys.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
     let mut points = Vec::new();
     for (phi, re) in keys {
-        let group: Vec<&ArrayRun> = runs.iter().filter(|r| same(r.phi, phi) && same(r.re, re)).collect();
+        let group: Vec<&ArrayRun> = runs
+            .iter()
+            .filter(|r| same(r.phi, phi) && same(r.re, re))
+            .collect();
         let n = group.len() as f64;
         let mean = |f: &dyn Fn(&ArrayRun) -> f64| group.iter().map(|r| f(r)).sum::<f64>() / n;
         let f_drag = mean(&|r| r.f_drag);
         let sd = if group.len() > 1 {
-            (group.iter().map(|r| (r.f_drag - f_drag).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+            (group
+                .iter()
+                .map(|r| (r.f_drag - f_drag).powi(2))
+                .sum::<f64>()
+                / (n - 1.0))
+                .sqrt()
         } else {
             0.0
         };
         let correlations = if kind == ArrayKind::Random {
             RANDOM_ARRAY_LAWS
                 .iter()
-                .map(|name| Ok((name.to_string(), drag_model(name)?.evaluate(re, phi)?.f_drag)))
+                .map(|name| {
+                    Ok((
+                        name.to_string(),
+                        drag_model(name)?.evaluate(re, phi)?.f_drag,
+                    ))
+                })
                 .collect::<Result<_>>()?
         } else {
             Vec::new()
         };
         let reference_k = (kind == ArrayKind::Sc && re == 0.0)
-            .then(|| ZICK_HOMSY_SC.iter().find(|(c, _)| same(*c, phi)).map(|(_, k)| *k))
+            .then(|| {
+                ZICK_HOMSY_SC
+                    .iter()
+                    .find(|(c, _)| same(*c, phi))
+                    .map(|(_, k)| *k)
+            })
             .flatten();
         points.push(ArrayPoint {
             phi,
@@ -237,36 +307,78 @@ pub fn summarise(kind: ArrayKind, runs: &[ArrayRun]) -> Result<ArraysResults> {
             Err(e) => (None, Some(e.to_string())),
         }
     } else {
-        (None, Some("ordered lattices are compared with ordered-array data, not fitted".into()))
+        (
+            None,
+            Some("ordered lattices are compared with ordered-array data, not fitted".into()),
+        )
     };
-    Ok(ArraysResults { kind, points, fit, fit_note })
+    Ok(ArraysResults {
+        kind,
+        points,
+        fit,
+        fit_note,
+    })
 }
 
 /// Tenneti-form fit (total-force convention) to random-array runs, one data point per
 /// realisation so the scatter between packings enters the standard errors.
 pub fn fit_random_arrays(runs: &[ArrayRun]) -> Result<FitResult> {
     if let Some(r) = runs.iter().find(|r| r.kind != ArrayKind::Random) {
-        return Err(Error::Fit(format!("{:?} arrays are not fitted as random beds", r.kind)));
+        return Err(Error::Fit(format!(
+            "{:?} arrays are not fitted as random beds",
+            r.kind
+        )));
     }
     let data: Vec<DataPoint> = runs
         .iter()
-        .map(|r| DataPoint { re: r.re, phi: r.phi, value: r.f_total, weight: 1.0 })
+        .map(|r| DataPoint {
+            re: r.re,
+            phi: r.phi,
+            value: r.f_total,
+            weight: 1.0,
+        })
         .collect();
     fit(&TennetiForm, &data, Force::Total)
 }
 
 fn write_outputs(out: &Path, results: &ArraysResults) -> Result<()> {
     write_json(&out.join("results.json"), results)?;
-    let laws: Vec<&str> = if results.kind == ArrayKind::Random { RANDOM_ARRAY_LAWS.to_vec() } else { vec![] };
-    let mut columns = vec!["phi", "re", "f_drag", "f_drag_sd", "f_total", "k_total", "realisations", "d_over_dx", "wall_s", "zick_homsy_k"];
+    let laws: Vec<&str> = if results.kind == ArrayKind::Random {
+        RANDOM_ARRAY_LAWS.to_vec()
+    } else {
+        vec![]
+    };
+    let mut columns = vec![
+        "phi",
+        "re",
+        "f_drag",
+        "f_drag_sd",
+        "f_total",
+        "k_total",
+        "realisations",
+        "d_over_dx",
+        "wall_s",
+        "zick_homsy_k",
+    ];
     columns.extend(laws.iter());
     let mut csv = Table::new(&columns);
     for p in &results.points {
         let mut row = vec![
-            Some(p.phi), Some(p.re), Some(p.f_drag), Some(p.f_drag_sd), Some(p.f_total), Some(p.f_total),
-            Some(p.realisations as f64), Some(p.d_over_dx), Some(p.wall_s), p.reference_k,
+            Some(p.phi),
+            Some(p.re),
+            Some(p.f_drag),
+            Some(p.f_drag_sd),
+            Some(p.f_total),
+            Some(p.f_total),
+            Some(p.realisations as f64),
+            Some(p.d_over_dx),
+            Some(p.wall_s),
+            p.reference_k,
         ];
-        row.extend(laws.iter().map(|l| p.correlations.iter().find(|(n, _)| n == l).map(|(_, v)| *v)));
+        row.extend(
+            laws.iter()
+                .map(|l| p.correlations.iter().find(|(n, _)| n == l).map(|(_, v)| *v)),
+        );
         csv.push(row)?;
     }
     std::fs::write(out.join("results.csv"), csv.to_csv())?;
@@ -274,25 +386,47 @@ fn write_outputs(out: &Path, results: &ArraysResults) -> Result<()> {
     let mut phis: Vec<f64> = results.points.iter().map(|p| p.phi).collect();
     phis.dedup_by(|a, b| same(*a, *b));
     for &phi in &phis {
-        let pts: Vec<(f64, f64)> = results.points.iter().filter(|p| same(p.phi, phi) && p.re > 0.0).map(|p| (p.re, p.f_drag)).collect();
+        let pts: Vec<(f64, f64)> = results
+            .points
+            .iter()
+            .filter(|p| same(p.phi, phi) && p.re > 0.0)
+            .map(|p| (p.re, p.f_drag))
+            .collect();
         if pts.is_empty() {
             continue;
         }
         if results.kind == ArrayKind::Random {
-            let (lo, hi) = (pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min), pts.iter().map(|p| p.0).fold(0.0, f64::max));
+            let (lo, hi) = (
+                pts.iter().map(|p| p.0).fold(f64::INFINITY, f64::min),
+                pts.iter().map(|p| p.0).fold(0.0, f64::max),
+            );
             for law in ["beetstra", "tenneti"] {
                 let model = drag_model(law)?;
                 let curve = (0..=30)
                     .map(|i| lo / 2.0 * (4.0 * hi / lo).powf(i as f64 / 30.0))
                     .map(|re| Ok((re, model.evaluate(re, phi)?.f_drag)))
                     .collect::<Result<Vec<_>>>()?;
-                series.push(Series { label: format!("{law}, phi {phi}"), points: curve, markers: false });
+                series.push(Series {
+                    label: format!("{law}, phi {phi}"),
+                    points: curve,
+                    markers: false,
+                });
             }
         }
-        series.push(Series { label: format!("ibmdem, phi {phi}"), points: pts, markers: true });
+        series.push(Series {
+            label: format!("ibmdem, phi {phi}"),
+            points: pts,
+            markers: true,
+        });
     }
     if !series.is_empty() {
-        log_log_plot(&out.join("arrays.svg"), "Fixed arrays: drag-only force", "Re = rho d U_s / mu", "F_drag / (3 pi mu d U_s)", &series)?;
+        log_log_plot(
+            &out.join("arrays.svg"),
+            "Fixed arrays: drag-only force",
+            "Re = rho d U_s / mu",
+            "F_drag / (3 pi mu d U_s)",
+            &series,
+        )?;
     }
     std::fs::write(out.join("report.md"), report(results))?;
     Ok(())
@@ -304,32 +438,65 @@ fn report(r: &ArraysResults) -> String {
         "# Fixed-array drag sweep ({})\n\nDrag-only F = F_d/(3πμ d U_s); total F_total = F/ε = Zick & Homsy's K; Re = ρ d U_s/μ with U_s the superficial velocity.\n\n",
         format!("{:?}", r.kind).to_lowercase()
     );
-    let laws: Vec<&str> = if r.kind == ArrayKind::Random { RANDOM_ARRAY_LAWS.to_vec() } else { vec![] };
+    let laws: Vec<&str> = if r.kind == ArrayKind::Random {
+        RANDOM_ARRAY_LAWS.to_vec()
+    } else {
+        vec![]
+    };
     s += "| φ | Re | D/h | realisations | F_drag | s.d. | F_total | ";
-    s += &laws.iter().map(|l| format!("{l} |")).collect::<Vec<_>>().join(" ");
-    s += if r.kind == ArrayKind::Sc { " Zick & Homsy K |\n" } else { "\n" };
+    s += &laws
+        .iter()
+        .map(|l| format!("{l} |"))
+        .collect::<Vec<_>>()
+        .join(" ");
+    s += if r.kind == ArrayKind::Sc {
+        " Zick & Homsy K |\n"
+    } else {
+        "\n"
+    };
     s += &"|---".repeat(7 + laws.len() + usize::from(r.kind == ArrayKind::Sc));
     s += "|\n";
     for p in &r.points {
         s += &format!(
             "| {} | {} | {:.2} | {} | {} | {} | {} | ",
-            p.phi, p.re, p.d_over_dx, p.realisations, significant(p.f_drag, 4), significant(p.f_drag_sd, 2), significant(p.f_total, 4)
+            p.phi,
+            p.re,
+            p.d_over_dx,
+            p.realisations,
+            significant(p.f_drag, 4),
+            significant(p.f_drag_sd, 2),
+            significant(p.f_total, 4)
         );
         for (_, v) in &p.correlations {
             s += &format!("{} ({}) | ", significant(*v, 4), pct(p.f_drag, *v));
         }
         if r.kind == ArrayKind::Sc {
-            s += &p.reference_k.map_or("– |".into(), |k| format!("{k} ({}) |", pct(p.f_total, k)));
+            s += &p
+                .reference_k
+                .map_or("– |".into(), |k| format!("{k} ({}) |", pct(p.f_total, k)));
         }
         s += "\n";
     }
     match (&r.fit, &r.fit_note) {
         (Some(f), _) => {
             s += "\n## Tenneti-form fit (total force, one point per realisation)\n\n| coefficient | value | standard error | Tenneti et al. (2011) |\n|---|---|---|---|\n";
-            for ((n, v), (se, published)) in f.names.iter().zip(&f.parameters).zip(f.standard_errors.iter().zip([5.81, 0.48, 0.95, 0.61])) {
-                s += &format!("| {n} | {} | {} | {published} |\n", significant(*v, 4), significant(*se, 2));
+            for ((n, v), (se, published)) in f
+                .names
+                .iter()
+                .zip(&f.parameters)
+                .zip(f.standard_errors.iter().zip([5.81, 0.48, 0.95, 0.61]))
+            {
+                s += &format!(
+                    "| {n} | {} | {} | {published} |\n",
+                    significant(*v, 4),
+                    significant(*se, 2)
+                );
             }
-            s += &format!("\nRMS relative error {:.2} %, max {:.2} %.\n", 100.0 * f.rms_relative_error, 100.0 * f.max_relative_error);
+            s += &format!(
+                "\nRMS relative error {:.2} %, max {:.2} %.\n",
+                100.0 * f.rms_relative_error,
+                100.0 * f.max_relative_error
+            );
         }
         (None, Some(note)) => s += &format!("\nNo fit: {note}.\n"),
         _ => {}

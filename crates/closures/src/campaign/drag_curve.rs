@@ -19,7 +19,12 @@ use std::path::{Path, PathBuf};
 pub const FORNBERG: [(f64, f64); 2] = [(100.0, 1.0852), (200.0, 0.7683)];
 
 /// The correlations every point is compared with.
-pub const CORRELATIONS: [&str; 4] = ["stokes", "schiller-naumann", "clift-grace-weber", "haider-levenspiel"];
+pub const CORRELATIONS: [&str; 4] = [
+    "stokes",
+    "schiller-naumann",
+    "clift-grace-weber",
+    "haider-levenspiel",
+];
 
 #[derive(Clone, Debug)]
 pub struct DragCurveParams {
@@ -67,7 +72,11 @@ pub fn estimate_resolution(cd_pilots: [f64; 2], target: f64) -> (f64, f64, [f64;
         .into_iter()
         .find(|&n| error_at(n, p) < target)
         .unwrap_or(CANDIDATE_D_OVER_DX[CANDIDATE_D_OVER_DX.len() - 1]);
-    (n, error_at(n, p), [error_at(n, p + dp), error_at(n, p - dp)])
+    (
+        n,
+        error_at(n, p),
+        [error_at(n, p + dp), error_at(n, p - dp)],
+    )
 }
 
 impl DragCurveParams {
@@ -149,7 +158,10 @@ impl DragCurvePoint {
             .iter()
             .map(|name| {
                 let v = drag_model(name)?.evaluate(r.setup.re, 0.0)?;
-                Ok((name.to_string(), v.cd.expect("single-particle laws define C_d")))
+                Ok((
+                    name.to_string(),
+                    v.cd.expect("single-particle laws define C_d"),
+                ))
             })
             .collect::<Result<_>>()?;
         Ok(DragCurvePoint {
@@ -178,7 +190,10 @@ impl DragCurvePoint {
 
     /// C_d of a named correlation.
     pub fn correlation(&self, name: &str) -> Option<f64> {
-        self.correlations.iter().find(|(n, _)| n == name).map(|(_, v)| *v)
+        self.correlations
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| *v)
     }
 
     fn same_case(&self, params: &DragCurveParams, re: f64) -> bool {
@@ -192,13 +207,22 @@ impl DragCurvePoint {
 
 /// Fornberg's C_d at `re`, if tabulated.
 pub fn fornberg(re: f64) -> Option<f64> {
-    FORNBERG.iter().find(|(r, _)| (*r - re).abs() < 1e-9).map(|(_, c)| *c)
+    FORNBERG
+        .iter()
+        .find(|(r, _)| (*r - re).abs() < 1e-9)
+        .map(|(_, c)| *c)
 }
 
 /// Run (or complete) the campaign; returns every point, in increasing Re.
-pub fn run(params: &DragCurveParams, mut progress: impl FnMut(Progress)) -> Result<Vec<DragCurvePoint>> {
+pub fn run(
+    params: &DragCurveParams,
+    mut progress: impl FnMut(Progress),
+) -> Result<Vec<DragCurvePoint>> {
     if params.re.is_empty() || params.re.iter().any(|&r| !(r > 0.0 && r.is_finite())) {
-        return Err(Error::Report(format!("--re {:?}: give one or more Reynolds numbers > 0", params.re)));
+        return Err(Error::Report(format!(
+            "--re {:?}: give one or more Reynolds numbers > 0",
+            params.re
+        )));
     }
     std::fs::create_dir_all(&params.out)?;
     let mut res = params.re.clone();
@@ -208,14 +232,25 @@ pub fn run(params: &DragCurveParams, mut progress: impl FnMut(Progress)) -> Resu
     let mut previous: Option<[ibm::Field; 3]> = None;
     for (index, &re) in res.iter().enumerate() {
         let label = format!("Re {re}");
-        progress(Progress::Started { index, total: res.len(), label: label.clone() });
+        progress(Progress::Started {
+            index,
+            total: res.len(),
+            label: label.clone(),
+        });
         if let Some(p) = points.iter().find(|p| p.same_case(params, re)) {
-            progress(Progress::Finished { label, skipped: true, wall_s: p.wall_s });
+            progress(Progress::Finished {
+                label,
+                skipped: true,
+                wall_s: p.wall_s,
+            });
             previous = None;
             continue;
         }
         let max_time = params.max_time;
-        let mut solve = |d_over_dx: f64, offset: f64, initial: Option<&[ibm::Field; 3]>| -> Result<(IsolatedReport, [ibm::Field; 3])> {
+        let mut solve = |d_over_dx: f64,
+                         offset: f64,
+                         initial: Option<&[ibm::Field; 3]>|
+         -> Result<(IsolatedReport, [ibm::Field; 3])> {
             let mut setup = params.setup(re, d_over_dx);
             setup.subcell_offset = offset;
             if initial.is_some() {
@@ -224,10 +259,17 @@ pub fn run(params: &DragCurveParams, mut progress: impl FnMut(Progress)) -> Resu
             }
             let mut run = IsolatedBody::new(setup).map_err(|e| Error::Report(e.to_string()))?;
             if let Some(v) = initial {
-                run.set_initial_velocity(v).map_err(|e| Error::Report(e.to_string()))?;
+                run.set_initial_velocity(v)
+                    .map_err(|e| Error::Report(e.to_string()))?;
             }
             let report = run
-                .run(|time, value| progress(Progress::Step { time, max_time, value }))
+                .run(|time, value| {
+                    progress(Progress::Step {
+                        time,
+                        max_time,
+                        value,
+                    })
+                })
                 .map_err(|e| Error::Report(format!("Re {re}, D/h {d_over_dx}: {e}")))?;
             Ok((report, run.fluid().velocity().clone()))
         };
@@ -259,14 +301,21 @@ pub fn run(params: &DragCurveParams, mut progress: impl FnMut(Progress)) -> Resu
                 point
             }
         };
-        progress(Progress::Finished { label, skipped: false, wall_s: point.wall_s });
+        progress(Progress::Finished {
+            label,
+            skipped: false,
+            wall_s: point.wall_s,
+        });
         points.retain(|p| !p.same_case(params, re));
         points.push(point);
         points.sort_by(|a, b| a.re.total_cmp(&b.re));
         write_outputs(&params.out, &points)?;
     }
     write_outputs(&params.out, &points)?;
-    Ok(points.into_iter().filter(|p| res.iter().any(|&r| p.same_case(params, r))).collect())
+    Ok(points
+        .into_iter()
+        .filter(|p| res.iter().any(|&r| p.same_case(params, r)))
+        .collect())
 }
 
 fn read_results(path: &Path) -> Result<Vec<DragCurvePoint>> {
@@ -274,20 +323,47 @@ fn read_results(path: &Path) -> Result<Vec<DragCurvePoint>> {
         return Ok(Vec::new());
     }
     let text = std::fs::read_to_string(path)?;
-    serde_json::from_str(&text).map_err(|e| Error::Report(format!("{}: {e} (delete it to start afresh)", path.display())))
+    serde_json::from_str(&text).map_err(|e| {
+        Error::Report(format!(
+            "{}: {e} (delete it to start afresh)",
+            path.display()
+        ))
+    })
 }
 
 /// Write results.csv, results.json, drag_curve.svg and report.md.
 pub fn write_outputs(out: &Path, points: &[DragCurvePoint]) -> Result<()> {
     write_json(&out.join("results.json"), &points)?;
-    let mut columns = vec!["re", "cd", "cd_ci95", "cl", "st", "wake_length", "steady", "d_over_dx", "blockage", "steps", "cells", "wall_s"];
+    let mut columns = vec![
+        "re",
+        "cd",
+        "cd_ci95",
+        "cl",
+        "st",
+        "wake_length",
+        "steady",
+        "d_over_dx",
+        "blockage",
+        "steps",
+        "cells",
+        "wall_s",
+    ];
     columns.extend(CORRELATIONS);
     let mut csv = Table::new(&columns);
     for p in points {
         let mut row = vec![
-            Some(p.re), Some(p.cd), Some(p.cd_ci95), Some(p.cl), p.st, Some(p.wake_length),
-            Some(if p.steady { 1.0 } else { 0.0 }), Some(p.d_over_dx), Some(p.blockage),
-            Some(p.steps as f64), Some(p.cells as f64), Some(p.wall_s),
+            Some(p.re),
+            Some(p.cd),
+            Some(p.cd_ci95),
+            Some(p.cl),
+            p.st,
+            Some(p.wake_length),
+            Some(if p.steady { 1.0 } else { 0.0 }),
+            Some(p.d_over_dx),
+            Some(p.blockage),
+            Some(p.steps as f64),
+            Some(p.cells as f64),
+            Some(p.wall_s),
         ];
         row.extend(CORRELATIONS.iter().map(|c| p.correlation(c)));
         csv.push(row)?;
@@ -299,9 +375,15 @@ pub fn write_outputs(out: &Path, points: &[DragCurvePoint]) -> Result<()> {
 }
 
 fn plot(path: &Path, points: &[DragCurvePoint]) -> Result<()> {
-    let lo = points.iter().map(|p| p.re).fold(f64::INFINITY, f64::min).min(5.0);
+    let lo = points
+        .iter()
+        .map(|p| p.re)
+        .fold(f64::INFINITY, f64::min)
+        .min(5.0);
     let hi = points.iter().map(|p| p.re).fold(0.0, f64::max).max(300.0);
-    let grid: Vec<f64> = (0..=60).map(|i| lo * (hi / lo).powf(i as f64 / 60.0)).collect();
+    let grid: Vec<f64> = (0..=60)
+        .map(|i| lo * (hi / lo).powf(i as f64 / 60.0))
+        .collect();
     let mut series = Vec::new();
     for name in CORRELATIONS {
         let model = drag_model(name)?;
@@ -310,7 +392,11 @@ fn plot(path: &Path, points: &[DragCurvePoint]) -> Result<()> {
             .filter(|&&re| name != "stokes" || re <= 20.0)
             .map(|&re| Ok((re, model.evaluate(re, 0.0)?.cd.unwrap_or(f64::NAN))))
             .collect::<Result<Vec<_>>>()?;
-        series.push(Series { label: name.into(), points: curve, markers: false });
+        series.push(Series {
+            label: name.into(),
+            points: curve,
+            markers: false,
+        });
     }
     series.push(Series {
         label: "Fornberg (1988)".into(),
@@ -323,7 +409,13 @@ fn plot(path: &Path, points: &[DragCurvePoint]) -> Result<()> {
         points: points.iter().map(|p| (p.re, p.cd)).collect(),
         markers: true,
     });
-    log_log_plot(path, "Isolated sphere: drag coefficient", "Re = U d / nu", "C_d", &series)
+    log_log_plot(
+        path,
+        "Isolated sphere: drag coefficient",
+        "Re = U d / nu",
+        "C_d",
+        &series,
+    )
 }
 
 fn report(points: &[DragCurvePoint]) -> String {
@@ -337,16 +429,28 @@ fn report(points: &[DragCurvePoint]) -> String {
     }
     s += "| Re | C_d resolved | 95 % CI | C_l | St | wake L/d | Fornberg | Stokes | Schiller–Naumann | Clift–Grace–Weber | Haider–Levenspiel |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
     for p in points {
-        let corr = |name: &str| p.correlation(name).map_or("–".into(), |c| format!("{} ({})", significant(c, 4), pct(p.cd, c)));
+        let corr = |name: &str| {
+            p.correlation(name).map_or("–".into(), |c| {
+                format!("{} ({})", significant(c, 4), pct(p.cd, c))
+            })
+        };
         s += &format!(
             "| {} | {} | {} | {} | {} | {:.3} | {} | {} | {} | {} | {} |\n",
             p.re,
             significant(p.cd, 4),
-            if p.steady { "steady".into() } else { format!("± {}", significant(p.cd_ci95, 2)) },
+            if p.steady {
+                "steady".into()
+            } else {
+                format!("± {}", significant(p.cd_ci95, 2))
+            },
             significant(p.cl, 2),
             p.st.map_or("–".into(), |v| significant(v, 3)),
             p.wake_length,
-            p.reference.map_or("–".into(), |c| format!("{} ({})", significant(c, 5), pct(p.cd, c))),
+            p.reference.map_or("–".into(), |c| format!(
+                "{} ({})",
+                significant(c, 5),
+                pct(p.cd, c)
+            )),
             corr("stokes"),
             corr("schiller-naumann"),
             corr("clift-grace-weber"),
@@ -363,9 +467,15 @@ fn report(points: &[DragCurvePoint]) -> String {
             p.steps,
             p.wall_s,
             p.reference.map_or("–".into(), |c| pct(p.cd, c)),
-            p.correlation("clift-grace-weber").map_or("–".into(), |c| pct(p.cd, c)),
+            p.correlation("clift-grace-weber")
+                .map_or("–".into(), |c| pct(p.cd, c)),
             match (p.estimated_error, p.estimated_error_range) {
-                (Some(e), Some([lo, hi])) => format!("{:.2} % [{:.2}, {:.2}] (pilots D/h 6, 8)", 100.0 * e, 100.0 * lo, 100.0 * hi),
+                (Some(e), Some([lo, hi])) => format!(
+                    "{:.2} % [{:.2}, {:.2}] (pilots D/h 6, 8)",
+                    100.0 * e,
+                    100.0 * lo,
+                    100.0 * hi
+                ),
                 _ => "–".into(),
             },
         );

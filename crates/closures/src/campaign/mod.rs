@@ -10,9 +10,21 @@ pub mod drag_curve;
 #[derive(Clone, Debug)]
 pub enum Progress {
     /// Point `index` of `total` begins.
-    Started { index: usize, total: usize, label: String },
+    Started {
+        index: usize,
+        total: usize,
+        label: String,
+    },
     /// A time step of the running point: simulated time (D/U) and the current C_d.
-    Step { time: f64, max_time: f64, value: f64 },
+    Step {
+        time: f64,
+        max_time: f64,
+        value: f64,
+    },
     /// A point finished (or was found in the output directory and skipped).
-    Finished { label: String, skipped: bool, wall_s: f64 },
+    Finished {
+        label: String,
+        skipped: bool,
+        wall_s: f64,
+    },
 }

@@ -231,7 +231,12 @@ impl ImmersedBoundaries {
     }
 
     /// Stencils of body `b` at its current centre, and whether any reaches a boundary layer.
-    fn body_stencils(&self, grid: &Grid, periodic: [bool; 3], b: usize) -> Result<([Stencils; 3], bool)> {
+    fn body_stencils(
+        &self,
+        grid: &Grid,
+        periodic: [bool; 3],
+        b: usize,
+    ) -> Result<([Stencils; 3], bool)> {
         let kernel = self.params.kernel;
         let g = grid.ghost as isize;
         let lengths = grid.lengths();
@@ -245,7 +250,11 @@ impl ImmersedBoundaries {
                 return Err(invalid(
                     "body centre",
                     format!("{:?} (body {b})", body.centre),
-                    format!("{lo:.4e} <= {} <= {hi:.4e} m: the body may not cross the bounded {} faces", ["x", "y", "z"][a], ["x", "y", "z"][a]),
+                    format!(
+                        "{lo:.4e} <= {} <= {hi:.4e} m: the body may not cross the bounded {} faces",
+                        ["x", "y", "z"][a],
+                        ["x", "y", "z"][a]
+                    ),
                 ));
             }
         }
@@ -254,20 +263,38 @@ impl ImmersedBoundaries {
         for c in Axis::ALL {
             let st = &mut per_component[c.index()];
             for o in &self.markers[b].offsets {
-                let x = [body.centre[0] + o[0], body.centre[1] + o[1], body.centre[2] + o[2]];
+                let x = [
+                    body.centre[0] + o[0],
+                    body.centre[1] + o[1],
+                    body.centre[2] + o[2],
+                ];
                 let before = st.offsets.len();
-                for_each_node(grid, kernel, Location::Face(c), x, periodic, |i, j, k, w| {
-                    let index = [i, j, k];
-                    for a in 0..3 {
-                        if w != 0.0 && grid.n[a] > 1 && (index[a] < g || index[a] >= grid.n[a] as isize - g) {
-                            near = true;
+                for_each_node(
+                    grid,
+                    kernel,
+                    Location::Face(c),
+                    x,
+                    periodic,
+                    |i, j, k, w| {
+                        let index = [i, j, k];
+                        for a in 0..3 {
+                            if w != 0.0
+                                && grid.n[a] > 1
+                                && (index[a] < g || index[a] >= grid.n[a] as isize - g)
+                            {
+                                near = true;
+                            }
                         }
-                    }
-                    st.offsets.push(crate::field::offset_on(grid, [i, j, k]));
-                    st.weights.push(w);
-                });
+                        st.offsets.push(crate::field::offset_on(grid, [i, j, k]));
+                        st.weights.push(w);
+                    },
+                );
                 if st.offsets.len() == before {
-                    return Err(invalid("body centre", format!("{:?} (body {b})", body.centre), "markers inside the domain"));
+                    return Err(invalid(
+                        "body centre",
+                        format!("{:?} (body {b})", body.centre),
+                        "markers inside the domain",
+                    ));
                 }
                 st.nodes = st.offsets.len() - before;
             }
@@ -281,7 +308,9 @@ impl ImmersedBoundaries {
         if !self.has_moving_bodies() {
             return Ok(());
         }
-        let Some((grid, periodic)) = self.layout.clone() else { return Ok(()) };
+        let Some((grid, periodic)) = self.layout.clone() else {
+            return Ok(());
+        };
         let lengths = grid.lengths();
         let mut near = false;
         for b in 0..self.bodies.len() {
@@ -306,7 +335,9 @@ impl ImmersedBoundaries {
 
     /// Whether any body moves its markers over the grid.
     fn has_moving_bodies(&self) -> bool {
-        self.bodies.iter().any(|b| matches!(b.motion, Motion::Translating { .. }))
+        self.bodies
+            .iter()
+            .any(|b| matches!(b.motion, Motion::Translating { .. }))
     }
 
     /// Whether forcing changes values that ghost layers are derived from (see `attach`).
@@ -357,7 +388,11 @@ impl ImmersedBoundaries {
                         .enumerate()
                         .with_min_len(64)
                         .map(|(m, (f, o))| {
-                            let x = [body.centre[0] + o[0], body.centre[1] + o[1], body.centre[2] + o[2]];
+                            let x = [
+                                body.centre[0] + o[0],
+                                body.centre[1] + o[1],
+                                body.centre[2] + o[2],
+                            ];
                             let target = body.velocity_at(x);
                             let mut s: f64 = 0.0;
                             for c in 0..components {
@@ -377,15 +412,18 @@ impl ImmersedBoundaries {
             // parallel (each a serial scatter over the markers of every body).
             let cell = self.cell_volume;
             let (markers, scratch, stencils) = (&self.markers, &self.scratch, &self.stencils);
-            star.par_iter_mut().take(components).enumerate().for_each(|(c, field)| {
-                let data = field.data_mut();
-                for (b, set) in markers.iter().enumerate() {
-                    let scale = stage_dt * set.volume / cell;
-                    for (m, f) in scratch[b].iter().enumerate() {
-                        stencils[b][c].spread(data, m, f[c] * scale);
+            star.par_iter_mut()
+                .take(components)
+                .enumerate()
+                .for_each(|(c, field)| {
+                    let data = field.data_mut();
+                    for (b, set) in markers.iter().enumerate() {
+                        let scale = stage_dt * set.volume / cell;
+                        for (m, f) in scratch[b].iter().enumerate() {
+                            stencils[b][c].spread(data, m, f[c] * scale);
+                        }
                     }
-                }
-            });
+                });
             for (b, set) in self.markers.iter().enumerate() {
                 let acc = &mut self.accumulating[b];
                 for (o, f) in set.offsets.iter().zip(&self.scratch[b]) {
@@ -422,7 +460,11 @@ impl ImmersedBoundaries {
                     .enumerate()
                     .with_min_len(64)
                     .map(|(m, o)| {
-                        let target = body.velocity_at([body.centre[0] + o[0], body.centre[1] + o[1], body.centre[2] + o[2]]);
+                        let target = body.velocity_at([
+                            body.centre[0] + o[0],
+                            body.centre[1] + o[1],
+                            body.centre[2] + o[2],
+                        ]);
                         let (mut max, mut sum) = (0.0f64, 0.0);
                         for c in 0..components {
                             let d = (target[c] - stencils[c].interpolate(fields[c], m)).abs();
@@ -431,10 +473,19 @@ impl ImmersedBoundaries {
                         }
                         (max, sum, components)
                     })
-                    .reduce(|| (0.0, 0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2))
+                    .reduce(
+                        || (0.0, 0.0, 0),
+                        |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2),
+                    )
             })
-            .reduce(|| (0.0, 0.0, 0), |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2));
-        Slip { max, rms: (sum / count.max(1) as f64).sqrt() }
+            .reduce(
+                || (0.0, 0.0, 0),
+                |a, b| (a.0.max(b.0), a.1 + b.1, a.2 + b.2),
+            );
+        Slip {
+            max,
+            rms: (sum / count.max(1) as f64).sqrt(),
+        }
     }
 
     /// Fluid momentum and angular momentum (about the centre) per unit density inside each
@@ -484,11 +535,19 @@ impl ImmersedBoundaries {
     /// the load on the body is F = −ρ Σ F_l ΔV_l + ρ d/dt ∫_body u dV (Uhlmann 2005,
     /// Breugem 2012), the second term evaluated over the step; publish the loads and the
     /// slip of the projected end-of-step velocity.
-    pub(crate) fn finish_step(&mut self, velocity: &[Field; 3], components: usize, dt: f64, density: f64) {
+    pub(crate) fn finish_step(
+        &mut self,
+        velocity: &[Field; 3],
+        components: usize,
+        dt: f64,
+        density: f64,
+    ) {
         self.slip_after_projection = self.slip(velocity, components);
         let now = self.measure_internal_momentum(velocity);
         if let Some(before) = &self.internal_momentum {
-            for (acc, ((p0, l0), (p1, l1))) in self.accumulating.iter_mut().zip(before.iter().zip(&now)) {
+            for (acc, ((p0, l0), (p1, l1))) in
+                self.accumulating.iter_mut().zip(before.iter().zip(&now))
+            {
                 for a in 0..3 {
                     acc.force[a] += density * (p1[a] - p0[a]) / dt;
                     acc.torque[a] += density * (l1[a] - l0[a]) / dt;
@@ -506,7 +565,11 @@ impl ImmersedBoundaries {
 /// Faces of each velocity component inside `body`, with the volume fraction of their
 /// control volume from the level set φ = |x − c| − R (α = clamp(½ − φ/h, 0, 1)), times h³,
 /// and their position relative to the centre (minimum image on periodic axes).
-fn interior_faces(grid: &Grid, periodic: [bool; 3], body: &Body) -> [Vec<(usize, f64, [f64; 3])>; 3] {
+fn interior_faces(
+    grid: &Grid,
+    periodic: [bool; 3],
+    body: &Body,
+) -> [Vec<(usize, f64, [f64; 3])>; 3] {
     let (h, r) = (grid.h, body.shape.radius());
     let active: Vec<usize> = (0..3).filter(|&a| grid.n[a] > 1).collect();
     Axis::ALL.map(|c| {
@@ -753,27 +816,63 @@ mod tests {
     /// interpolation stay adjoint, and no weight lands on a non-unknown node.
     #[test]
     fn renormalised_kernel_near_a_wall() {
-        let grid = Grid::new([10, 8, 12], 0.1).unwrap().with_ghost_layers(3).unwrap();
+        let grid = Grid::new([10, 8, 12], 0.1)
+            .unwrap()
+            .with_ghost_layers(3)
+            .unwrap();
         let periodic = [true, true, false];
         for kernel in [Kernel::Roma3, Kernel::Peskin4] {
-            for location in [Location::Centre, Location::Face(Axis::X), Location::Face(Axis::Z)] {
+            for location in [
+                Location::Centre,
+                Location::Face(Axis::X),
+                Location::Face(Axis::Z),
+            ] {
                 for z in [0.01, 0.04, 0.07, 0.12, 1.13, 1.19] {
                     let x = [0.43, 0.37, z];
                     let mut sum = 0.0;
                     for_each_node(&grid, kernel, location, x, periodic, |_, _, k, w| {
                         sum += w;
-                        let last = if location == Location::Face(Axis::Z) { 10 } else { 11 };
-                        assert!(w == 0.0 || (0..=last).contains(&k), "{kernel:?} {location:?} z {z}: node k = {k}");
+                        let last = if location == Location::Face(Axis::Z) {
+                            10
+                        } else {
+                            11
+                        };
+                        assert!(
+                            w == 0.0 || (0..=last).contains(&k),
+                            "{kernel:?} {location:?} z {z}: node k = {k}"
+                        );
                     })
                     .unwrap();
-                    assert!((sum - 1.0).abs() < 1e-14, "{kernel:?} {location:?} z {z}: {sum}");
+                    assert!(
+                        (sum - 1.0).abs() < 1e-14,
+                        "{kernel:?} {location:?} z {z}: {sum}"
+                    );
                     let mut u = Field::zeros(&grid);
                     u.set_interior(|i, j, k| (i + 2 * j + 3 * k) as f64 * 0.1 - 1.0);
                     let mut spread_field = Field::zeros(&grid);
-                    spread(&grid, kernel, &mut spread_field, location, x, 1.3, 0.002, periodic).unwrap();
-                    let lhs = interpolate(&grid, kernel, &u, location, x, periodic).unwrap() * 1.3 * 0.002;
-                    let rhs = u.reduce_interior(0.0, |v, [i, j, k]| v * spread_field.at(i as isize, j as isize, k as isize), |a, b| a + b) * grid.h.powi(3);
-                    assert!((lhs - rhs).abs() < 1e-14, "{kernel:?} {location:?} z {z}: {lhs} vs {rhs}");
+                    spread(
+                        &grid,
+                        kernel,
+                        &mut spread_field,
+                        location,
+                        x,
+                        1.3,
+                        0.002,
+                        periodic,
+                    )
+                    .unwrap();
+                    let lhs = interpolate(&grid, kernel, &u, location, x, periodic).unwrap()
+                        * 1.3
+                        * 0.002;
+                    let rhs = u.reduce_interior(
+                        0.0,
+                        |v, [i, j, k]| v * spread_field.at(i as isize, j as isize, k as isize),
+                        |a, b| a + b,
+                    ) * grid.h.powi(3);
+                    assert!(
+                        (lhs - rhs).abs() < 1e-14,
+                        "{kernel:?} {location:?} z {z}: {lhs} vs {rhs}"
+                    );
                 }
             }
         }
