@@ -219,7 +219,7 @@ fn translating_sphere_is_galilean_invariant() {
         .unwrap();
     let mut shifted = a.velocity().clone();
     shifted[0].data_mut().iter_mut().for_each(|v| *v -= 1.0);
-    b.set_velocity_fields(&shifted);
+    b.set_velocity_fields(&shifted).unwrap();
     let (mut impulse, mut time) = (0.0, 0.0);
     while b.time() < 2.0 {
         let dt = b.step().unwrap().dt;

@@ -95,6 +95,7 @@ fn random_array_fit_recovers_a_known_law() {
                         phi,
                         re,
                         seed: Some(realisation),
+                        requested_d_over_dx: 16.0,
                         d_over_dx: 16.0,
                         n_particles: 30,
                         f_drag: f_total * (1.0 - phi),
@@ -167,6 +168,15 @@ fn miniature_sc_array_sweep_writes_its_files() {
     ] {
         assert!(out.join(file).exists(), "{file}");
     }
+    // A rerun matches the runs by the requested D/h (the actual one is 6.2) and skips them.
+    let mut skipped = 0;
+    run(&params, |p| {
+        if let closures::campaign::Progress::Finished { skipped: true, .. } = p {
+            skipped += 1
+        }
+    })
+    .unwrap();
+    assert_eq!(skipped, 2);
 }
 
 /// `--target-error`: for C_d = C_d∞ (1 + 2 (D/h)^-2.3) the estimate from the pilot

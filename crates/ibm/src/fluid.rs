@@ -392,8 +392,22 @@ impl Fluid {
     }
 
     /// Copy the velocity from fields on the same grid (e.g. a converged run used as an
-    /// initial condition), then apply the boundary conditions.
-    pub fn set_velocity_fields(&mut self, velocity: &[Field; 3]) {
+    /// initial condition), then apply the boundary conditions. Fields of another shape
+    /// (cells or ghost layers) are refused.
+    pub fn set_velocity_fields(&mut self, velocity: &[Field; 3]) -> Result<()> {
+        if let Some(f) = velocity
+            .iter()
+            .find(|f| f.n() != self.grid.n || f.ghost() != self.grid.ghost)
+        {
+            return Err(invalid(
+                "velocity fields",
+                format!("{:?} cells, {} ghost layers", f.n(), f.ghost()),
+                format!(
+                    "this flow's {:?} cells, {} ghost layers",
+                    self.grid.n, self.grid.ghost
+                ),
+            ));
+        }
         for c in 0..3 {
             self.velocity[c]
                 .data_mut()
@@ -401,6 +415,7 @@ impl Fluid {
         }
         self.fill_ghosts();
         self.velocity_replaced();
+        Ok(())
     }
 
     /// Set the pressure (Pa) from a function of the cell-centre position.

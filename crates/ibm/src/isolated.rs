@@ -330,15 +330,7 @@ impl IsolatedBody {
     /// Start from a velocity field of another run on the same grid (a converged field at
     /// a neighbouring Re saves most of the transient).
     pub fn set_initial_velocity(&mut self, velocity: &[Field; 3]) -> Result<()> {
-        if velocity[0].n() != self.fluid.grid().n {
-            return Err(invalid(
-                "initial velocity",
-                format!("{:?} cells", velocity[0].n()),
-                format!("the run's grid, {:?} cells", self.fluid.grid().n),
-            ));
-        }
-        self.fluid.set_velocity_fields(velocity);
-        Ok(())
+        self.fluid.set_velocity_fields(velocity)
     }
 
     /// Drag and lift coefficients from the step-averaged loads: [C_d, C_y, C_z].

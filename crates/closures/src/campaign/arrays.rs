@@ -70,6 +70,9 @@ pub struct ArrayRun {
     pub phi: f64,
     pub re: f64,
     pub seed: Option<u64>,
+    /// The D/h asked for (the key a rerun matches) and the one used (the cell is rounded
+    /// to whole cells to honour φ).
+    pub requested_d_over_dx: f64,
     pub d_over_dx: f64,
     pub n_particles: usize,
     /// Drag only / (3πμ d U_s).
@@ -185,7 +188,7 @@ pub fn run(params: &ArraysParams, mut progress: impl FnMut(Progress)) -> Result<
                 && same(r.phi, phi)
                 && same(r.re, re)
                 && r.seed == seed
-                && same(r.d_over_dx.round(), params.d_over_dx.round())
+                && same(r.requested_d_over_dx, params.d_over_dx)
         });
         if let Some(r) = found {
             progress(Progress::Finished {
@@ -215,6 +218,7 @@ pub fn run(params: &ArraysParams, mut progress: impl FnMut(Progress)) -> Result<
             phi,
             re,
             seed,
+            requested_d_over_dx: params.d_over_dx,
             d_over_dx: r.d_over_dx,
             n_particles: r.n_particles,
             f_drag: r.f_drag,
