@@ -725,6 +725,12 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                     "{} array, phi = {:.4}, Re = {}, D/h = {:.2}, {} particles (min gap {:.3} d = {:.2} cells): K = {:.4}, F_drag = {:.4}, dp/dx = {:.4e}, slip {:.2e}, {} steps, {:.1} s",
                     r.lattice, r.phi, r.re, r.d_over_dx, r.n_particles, r.min_gap, r.min_gap_cells, r.k_total, r.f_drag, r.mean_pressure_gradient, r.marker_slip_max, r.steps, r.wall_s
                 );
+                if let (false, Some([start, end])) = (r.steady, r.averaging_window) {
+                    text += &format!(
+                        "\n  unsteady: time means over t = {start:.1}..{end:.1} d/U_s, K 95 % interval ± {:.3}",
+                        r.k_total_ci95
+                    );
+                }
                 for (i, s) in r.force_per_species.iter().flatten().enumerate() {
                     text += &format!(
                         "\n  species d/<d> = {:.3} ({} spheres, {:.3} of the solids, D/h {:.2}): F = {:.4}",

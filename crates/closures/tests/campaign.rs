@@ -165,6 +165,8 @@ fn random_array_fit_recovers_a_known_law() {
                         f_drag: f_total * (1.0 - phi),
                         f_total,
                         marker_slip_max: 0.0,
+                        steady: Some(true),
+                        f_drag_ci95: Some(0.0),
                         steps: 0,
                         wall_s: 0.0,
                     });

@@ -9,7 +9,7 @@
 
 use crate::body::{Body, Shape};
 use crate::error::{invalid, Result};
-use crate::immersed::{ForcingParams, ImmersedBoundaries};
+use crate::immersed::{BodyLoads, ForcingParams, ImmersedBoundaries};
 use crate::resolution::{check_d_over_dx, check_re, D_OVER_DX_RANGE};
 use crate::{
     Axis, BoundaryConditions, Diffusion, Fluid, FluidParams, Grid, MeanFlowControl, TimeStepControl,
@@ -183,8 +183,9 @@ pub struct PeriodicArrayReport {
     /// monodisperse laws predict at ⟨d⟩ (van der Hoef et al. 2005).
     pub f_drag: f64,
     /// `k_total` from the step-averaged mean pressure gradient, G V_cell / N in the same
-    /// scale: at steady state the driving force balances the IBM reaction, so it equals
-    /// `k_total` to round-off (a check of the force balance, not a second measure).
+    /// scale: the driving force balances the IBM reaction at every step (the bulk velocity
+    /// is held), so it equals `k_total` to round-off when steady and to O(Δt) for the time
+    /// means of an unsteady run (a check of the force balance, not a second measure).
     pub k_pressure_gradient: f64,
     /// Smallest surface gap between two spheres (periodic images included), in
     /// diameters (of the smallest sphere) and in cells.
@@ -218,6 +219,17 @@ pub struct PeriodicArrayReport {
     pub dt: f64,
     /// Relative change of K over the last 100 steps (the steady-state residual).
     pub residual: f64,
+    /// Whether K settled (residual below 1e-5, 1e-7 in Stokes flow). A flow that has not
+    /// settled after 100 d/U_s is unsteady: every load above is then its time mean over
+    /// the second half of the run, `averaging_window`.
+    pub steady: bool,
+    /// 95 % half-width of the time-mean K from batch means over the averaging window
+    /// (eight equal batches; 0 when steady).
+    pub k_total_ci95: f64,
+    /// Start and end of the averaging window, in d/U_s from the start (`null` when steady).
+    pub averaging_window: Option<[f64; 2]>,
+    /// Simulated time, in d/U_s.
+    pub time: f64,
     pub steps: u64,
     pub wall_s: f64,
 }
@@ -545,37 +557,18 @@ pub fn periodic_array(
     } else {
         3.0 * PI * mu * diameter * u_s * mean_volume_ratio
     };
-    let mean_fx = |f: &Fluid| {
-        f.immersed()
-            .unwrap()
-            .loads()
-            .iter()
-            .map(|l| l.force[0])
-            .sum::<f64>()
-            / n as f64
+    let k_of = |loads: &[BodyLoads]| loads.iter().map(|l| l.force[0]).sum::<f64>() / (n as f64 * unit_force);
+    let convergence = Convergence {
+        steady_tolerance: if re > 0.0 { 1e-5 } else { 1e-7 },
+        settle_time: (re > 0.0).then_some(SETTLE_FLOW_TIMES * diameter / u_s),
+        ci95_target: UNSTEADY_CI95,
+        max_steps: MAX_STEPS,
     };
-    let mut previous = f64::INFINITY;
-    let max_steps = 100_000;
-    let mut checks = 0;
-    let mut residual;
-    let mut dt = 0.0;
-    loop {
-        for _ in 0..100 {
-            dt = fluid.step()?.dt;
-        }
-        checks += 1;
-        let k = mean_fx(&fluid) / unit_force;
-        let tol = if re > 0.0 { 1e-5 } else { 1e-7 };
-        residual = ((k - previous) / k).abs();
-        if (residual < tol && checks > 2) || fluid.steps() >= max_steps {
-            break;
-        }
-        previous = k;
-    }
+    let settled = run_to_converged_loads(&mut fluid, convergence, k_of)?;
     let ib = fluid.immersed().unwrap();
-    let mean = |f: &dyn Fn(&crate::immersed::BodyLoads) -> [f64; 3]| {
+    let mean = |f: &dyn Fn(&BodyLoads) -> [f64; 3]| {
         let mut m = [0.0; 3];
-        for l in ib.loads() {
+        for l in &settled.loads {
             let v = f(l);
             for a in 0..3 {
                 m[a] += v[a] / n as f64;
@@ -586,7 +579,7 @@ pub fn periodic_array(
     let per_length = if two_d { 1.0 / h } else { 1.0 };
     let force = mean(&|l| l.force).map(|v| v * per_length);
     let torque = mean(&|l| l.torque).map(|v| v * per_length);
-    let k_total = mean_fx(&fluid) / unit_force;
+    let k_total = k_of(&settled.loads);
     // Fluid-phase mean: x-faces outside every body.
     let (mut sum, mut count) = (0.0, 0usize);
     let u = &fluid.velocity()[0];
@@ -612,11 +605,11 @@ pub fn periodic_array(
         }
     }
     let cell_volume: f64 = grid.lengths().iter().product();
-    let driving_gradient = -fluid.mean_pressure_gradient().unwrap();
+    let driving_gradient = -settled.mean_pressure_gradient;
     let k_pressure_gradient = driving_gradient * cell_volume / n as f64 / unit_force;
     let force_per_species = diameters.iter().any(|&d| d != diameters[0]).then(|| {
         species_forces(
-            ib.loads(),
+            &settled.loads,
             &diameters,
             diameter,
             driving_gradient,
@@ -650,7 +643,7 @@ pub fn periodic_array(
         k_pressure_gradient,
         u_superficial: u.sum() / grid.cells() as f64,
         u_fluid_mean: sum / count as f64,
-        mean_pressure_gradient: fluid.mean_pressure_gradient().unwrap(),
+        mean_pressure_gradient: settled.mean_pressure_gradient,
         force_per_particle: force,
         torque_per_particle: torque,
         lift_per_particle: [0.0, force[1], force[2]],
@@ -658,18 +651,160 @@ pub fn periodic_array(
         marker_slip_rms: ib.slip_after_projection.rms / u_s,
         forcing_residual_max: ib.max_slip / u_s,
         divergence: crate::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid()),
-        dt,
-        residual,
+        dt: settled.dt,
+        residual: settled.residual,
+        steady: settled.steady,
+        k_total_ci95: settled.k_ci95,
+        averaging_window: settled.window.map(|w| w.map(|t| t * u_s / diameter)),
+        time: fluid.time() * u_s / diameter,
         steps: fluid.steps(),
         wall_s: start.elapsed().as_secs_f64(),
     })
+}
+
+/// Flow times d/U_s an array at Re > 0 gets to reach a steady state before it counts as
+/// unsteady and is averaged (the steady random arrays of the campaigns settle in 5–70).
+const SETTLE_FLOW_TIMES: f64 = 100.0;
+/// Relative 95 % half-width of the time-mean K that ends an unsteady run (well below the
+/// 4–6 % scatter between packings that a random-array point averages over).
+const UNSTEADY_CI95: f64 = 0.01;
+/// Steps after which an array stops whether or not its loads have converged.
+pub const MAX_STEPS: u64 = 100_000;
+/// Steps between convergence checks.
+const CHECK_INTERVAL: u64 = 100;
+
+/// When an array's loads count as converged.
+#[derive(Clone, Copy, Debug)]
+struct Convergence {
+    /// Relative change of K over [`CHECK_INTERVAL`] steps below which the flow is steady.
+    steady_tolerance: f64,
+    /// Time (s) after which a flow that is not steady is averaged instead; `None`: wait for
+    /// a steady state (Stokes flow has one).
+    settle_time: Option<f64>,
+    /// Relative 95 % half-width of the time-mean K that ends an unsteady run.
+    ci95_target: f64,
+    max_steps: u64,
+}
+
+/// The loads an array reports: the last step's when steady, time means over the second
+/// half of the run when not.
+struct ConvergedLoads {
+    loads: Vec<BodyLoads>,
+    /// Step-averaged dp/dx (Pa/m), time-averaged like the loads.
+    mean_pressure_gradient: f64,
+    steady: bool,
+    k_ci95: f64,
+    /// Averaging window (s from the start of the run).
+    window: Option<[f64; 2]>,
+    residual: f64,
+    dt: f64,
+}
+
+/// Loads integrated over one interval of [`CHECK_INTERVAL`] steps, so that the averaging
+/// window can start at any interval without a per-step record of every body.
+struct IntervalIntegral {
+    start: f64,
+    loads: Vec<BodyLoads>,
+    pressure_gradient: f64,
+}
+
+/// Step `fluid` until K (`k_of` the loads) is steady or, past the settle time, until its
+/// time mean over the second half of the run is known to `ci95_target` (batch means in
+/// eight equal batches, `diagnostics::batch_mean_ci95`, as the isolated bodies do), or
+/// until `max_steps`.
+fn run_to_converged_loads(
+    fluid: &mut Fluid,
+    convergence: Convergence,
+    k_of: impl Fn(&[BodyLoads]) -> f64,
+) -> Result<ConvergedLoads> {
+    let t0 = fluid.time();
+    let (mut times, mut k_samples) = (Vec::new(), Vec::new());
+    let mut intervals: Vec<IntervalIntegral> = Vec::new();
+    let mut previous = f64::INFINITY;
+    let mut dt = 0.0;
+    loop {
+        let mut interval = IntervalIntegral {
+            start: fluid.time() - t0,
+            loads: vec![BodyLoads::default(); fluid.immersed().unwrap().loads().len()],
+            pressure_gradient: 0.0,
+        };
+        for _ in 0..CHECK_INTERVAL {
+            dt = fluid.step()?.dt;
+            let loads = fluid.immersed().unwrap().loads();
+            for (sum, l) in interval.loads.iter_mut().zip(loads) {
+                for a in 0..3 {
+                    sum.force[a] += l.force[a] * dt;
+                    sum.torque[a] += l.torque[a] * dt;
+                }
+            }
+            interval.pressure_gradient += fluid.mean_pressure_gradient().unwrap() * dt;
+            times.push(fluid.time() - t0);
+            k_samples.push(k_of(loads));
+        }
+        intervals.push(interval);
+        let k = *k_samples.last().unwrap();
+        let residual = ((k - previous) / k).abs();
+        previous = k;
+        let instantaneous = |steady| ConvergedLoads {
+            loads: fluid.immersed().unwrap().loads().to_vec(),
+            mean_pressure_gradient: fluid.mean_pressure_gradient().unwrap(),
+            steady,
+            k_ci95: 0.0,
+            window: None,
+            residual,
+            dt,
+        };
+        if residual < convergence.steady_tolerance && intervals.len() > 2 {
+            return Ok(instantaneous(true));
+        }
+        let elapsed = fluid.time() - t0;
+        let out_of_steps = fluid.steps() >= convergence.max_steps;
+        if !convergence.settle_time.is_some_and(|t| elapsed >= t) {
+            if out_of_steps {
+                return Ok(instantaneous(false));
+            }
+            continue;
+        }
+        // The second half of the run, from the first interval that starts in it.
+        let first = intervals.partition_point(|i| i.start < 0.5 * elapsed);
+        let window = [intervals[first].start, elapsed];
+        let lo = times.partition_point(|&t| t <= window[0]);
+        let edges: Vec<f64> = (0..=8)
+            .map(|b| window[0] + (window[1] - window[0]) * b as f64 / 8.0)
+            .collect();
+        let (k_mean, ci95) =
+            crate::diagnostics::batch_mean_ci95(&times[lo..], &k_samples[lo..], &edges);
+        if ci95 <= convergence.ci95_target * k_mean.abs() || out_of_steps {
+            let span = window[1] - window[0];
+            let mut loads = vec![BodyLoads::default(); intervals[first].loads.len()];
+            let mut pressure_gradient = 0.0;
+            for interval in &intervals[first..] {
+                for (mean, l) in loads.iter_mut().zip(&interval.loads) {
+                    for a in 0..3 {
+                        mean.force[a] += l.force[a] / span;
+                        mean.torque[a] += l.torque[a] / span;
+                    }
+                }
+                pressure_gradient += interval.pressure_gradient / span;
+            }
+            return Ok(ConvergedLoads {
+                loads,
+                mean_pressure_gradient: pressure_gradient,
+                steady: false,
+                k_ci95: ci95,
+                window: Some(window),
+                residual,
+                dt,
+            });
+        }
+    }
 }
 
 /// Each species' (equal diameters') mean load and drag-only F, smallest first: F_i =
 /// (F_x,i − Vᵢ G)/(3πμ dᵢ U_s) with G the driving pressure gradient (van der Hoef et al.
 /// 2005, eq. 4); `viscous_scale` = μ U_s.
 fn species_forces(
-    loads: &[crate::immersed::BodyLoads],
+    loads: &[BodyLoads],
     diameters: &[f64],
     sauter_mean: f64,
     driving_gradient: f64,

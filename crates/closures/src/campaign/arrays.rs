@@ -117,9 +117,20 @@ pub struct ArrayRun {
     /// Total force / (3πμ d U_s) = Zick & Homsy's K.
     pub f_total: f64,
     pub marker_slip_max: f64,
+    /// Whether the flow settled; an unsteady run's forces are time means over the second
+    /// half of the run, `f_drag_ci95` the 95 % half-width of its F. Runs written before
+    /// unsteady flows were averaged lack both; those that stopped at the step limit
+    /// ([`STEP_LIMIT`]) reported a last instantaneous force and are rerun.
+    #[serde(default)]
+    pub steady: Option<bool>,
+    #[serde(default)]
+    pub f_drag_ci95: Option<f64>,
     pub steps: u64,
     pub wall_s: f64,
 }
+
+/// `ibm::arrays::periodic_array`'s step limit.
+pub const STEP_LIMIT: u64 = ibm::arrays::MAX_STEPS;
 
 /// Runs at one (φ, Re), aggregated, with the literature values.
 #[derive(Clone, Debug, Serialize)]
@@ -139,6 +150,8 @@ pub struct ArrayPoint {
     pub reference_k: Option<f64>,
     /// Bidisperse arrays: each species, small first.
     pub species: Option<Vec<SpeciesPoint>>,
+    /// Realisations whose flow did not settle: their F are time means (`ArrayRun::steady`).
+    pub unsteady_runs: usize,
 }
 
 /// One species of a bidisperse point: its drag-only F over the realisations and what the
@@ -259,6 +272,7 @@ impl ArrayRun {
                 (a, b) => a.is_none() && b.is_none(),
             }
             && self.packing_version == params.kind.is_random().then_some(PACKING_VERSION)
+            && (self.steady.is_some() || self.steps < STEP_LIMIT)
             && match (self.min_gap, params.resolved_min_gap(phi)) {
                 (Some(gap), Some(wanted)) => same(gap, wanted),
                 (None, None) => true,
@@ -335,6 +349,8 @@ pub fn run(params: &ArraysParams, mut progress: impl FnMut(Progress)) -> Result<
             f_drag: r.f_drag,
             f_total: r.k_total,
             marker_slip_max: r.marker_slip_max,
+            steady: Some(r.steady),
+            f_drag_ci95: Some(r.k_total_ci95 * r.f_drag / r.k_total),
             steps: r.steps,
             wall_s: r.wall_s,
         });
@@ -401,6 +417,7 @@ pub fn summarise(kind: ArrayKind, runs: &[ArrayRun]) -> Result<ArraysResults> {
             correlations,
             reference_k,
             species,
+            unsteady_runs: group.iter().filter(|r| r.steady == Some(false)).count(),
         });
     }
     let (fit, fit_note) = if kind == ArrayKind::Bidisperse {
@@ -523,6 +540,7 @@ fn write_outputs(out: &Path, results: &ArraysResults) -> Result<()> {
         "zick_homsy_k",
     ];
     columns.extend(laws.iter());
+    columns.push("unsteady_runs");
     let mut csv = Table::new(&columns);
     for p in &results.points {
         let mut row = vec![
@@ -541,6 +559,7 @@ fn write_outputs(out: &Path, results: &ArraysResults) -> Result<()> {
             laws.iter()
                 .map(|l| p.correlations.iter().find(|(n, _)| n == l).map(|(_, v)| *v)),
         );
+        row.push(Some(p.unsteady_runs as f64));
         csv.push(row)?;
     }
     std::fs::write(out.join("results.csv"), csv.to_csv())?;
@@ -666,6 +685,18 @@ fn report(r: &ArraysResults) -> String {
         }
         s += "\n";
     }
+    let unsteady: Vec<String> = r
+        .points
+        .iter()
+        .filter(|p| p.unsteady_runs > 0)
+        .map(|p| format!("φ {} Re {} ({} of {})", p.phi, p.re, p.unsteady_runs, p.realisations))
+        .collect();
+    if !unsteady.is_empty() {
+        s += &format!(
+            "\nUnsteady flow (realisations that did not settle in 100 d/U_s; their forces are time means over the second half of the run, `runs.json` gives each one's 95 % interval): {}.\n",
+            unsteady.join(", ")
+        );
+    }
     if r.kind == ArrayKind::Bidisperse {
         s += "\n## Per species\n\nDrag-only Fᵢ = F_d,i/(3πμ dᵢ U_s) of each size, y = dᵢ/⟨d⟩ (Sauter mean), x its share of the solid volume; the laws' values with the resolved result's difference from them.\n\n| φ | Re | y | x | F_i | s.d. | ";
         s += &POLYDISPERSE_LAWS.map(|l| format!("{l} |")).join(" ");
@@ -754,11 +785,23 @@ mod tests {
             f_drag: 1.0,
             f_total: 1.0,
             marker_slip_max: 0.0,
+            steady: Some(true),
+            f_drag_ci95: Some(0.0),
             steps: 0,
             wall_s: 0.0,
         };
         let default = ibm::arrays::default_min_gap(0.2, 8.0);
         assert!(run(Some(default)).is(&params, 0.2, 10.0, Some(1)));
+        // Written before unsteady flows were averaged: kept if it settled, rerun if it
+        // stopped at the step limit with a last instantaneous force.
+        let old = |steps| ArrayRun {
+            steady: None,
+            f_drag_ci95: None,
+            steps,
+            ..run(Some(default))
+        };
+        assert!(old(900).is(&params, 0.2, 10.0, Some(1)));
+        assert!(!old(STEP_LIMIT).is(&params, 0.2, 10.0, Some(1)));
         assert!(!run(None).is(&params, 0.2, 10.0, Some(1)));
         assert!(!run(Some(0.1)).is(&params, 0.2, 10.0, Some(1)));
         let earlier_generator = ArrayRun {
