@@ -21,6 +21,7 @@ mod immersed;
 mod isolated;
 mod navier_stokes;
 mod near_wall;
+mod random_arrays;
 
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -241,6 +242,7 @@ pub struct Case {
 pub fn cases() -> Vec<Case> {
     let mut v = navier_stokes::cases();
     v.extend(immersed::cases());
+    v.extend(random_arrays::cases());
     v.extend(isolated::cases());
     v.extend(near_wall::cases());
     v.extend(dem::cases());

@@ -219,7 +219,8 @@ pub struct PeriodicArrayReport {
     pub dt: f64,
     /// Relative change of K over the last 100 steps (the steady-state residual).
     pub residual: f64,
-    /// Whether K settled (residual below 1e-5, 1e-7 in Stokes flow). A flow that has not
+    /// Whether K settled (residual below 1e-5, 1e-7 in Stokes flow, at two checks in a
+    /// row). A flow that has not
     /// settled after 100 d/U_s is unsteady: every load above is then its time mean over
     /// the second half of the run, `averaging_window`.
     pub steady: bool,
@@ -676,7 +677,8 @@ const CHECK_INTERVAL: u64 = 100;
 /// When an array's loads count as converged.
 #[derive(Clone, Copy, Debug)]
 struct Convergence {
-    /// Relative change of K over [`CHECK_INTERVAL`] steps below which the flow is steady.
+    /// Relative change of K over [`CHECK_INTERVAL`] steps below which (at two checks in a
+    /// row) the flow is steady.
     steady_tolerance: f64,
     /// Time (s) after which a flow that is not steady is averaged instead; `None`: wait for
     /// a steady state (Stokes flow has one).
@@ -720,7 +722,7 @@ fn run_to_converged_loads(
     let t0 = fluid.time();
     let (mut times, mut k_samples) = (Vec::new(), Vec::new());
     let mut intervals: Vec<IntervalIntegral> = Vec::new();
-    let mut previous = f64::INFINITY;
+    let (mut previous, mut previous_residual) = (f64::INFINITY, f64::INFINITY);
     let mut dt = 0.0;
     loop {
         let mut interval = IntervalIntegral {
@@ -754,9 +756,12 @@ fn run_to_converged_loads(
             residual,
             dt,
         };
-        if residual < convergence.steady_tolerance && intervals.len() > 2 {
+        // Two checks in a row: one small change can be an oscillation sampled twice at
+        // the same phase.
+        if residual.max(previous_residual) < convergence.steady_tolerance {
             return Ok(instantaneous(true));
         }
+        previous_residual = residual;
         let elapsed = fluid.time() - t0;
         let out_of_steps = fluid.steps() >= convergence.max_steps;
         if !convergence.settle_time.is_some_and(|t| elapsed >= t) {

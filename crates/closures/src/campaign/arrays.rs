@@ -488,7 +488,7 @@ fn species_points(
 }
 
 /// Mean and sample standard deviation (0 for one value).
-fn mean_and_sd(values: &[f64]) -> (f64, f64) {
+pub fn mean_and_sd(values: &[f64]) -> (f64, f64) {
     let n = values.len() as f64;
     let mean = values.iter().sum::<f64>() / n;
     let sd = if values.len() > 1 {
