@@ -239,6 +239,10 @@ enum Command {
         /// instead of --lattice; the periodic cube is the one the spheres fill at --phi.
         #[arg(long, conflicts_with_all = ["lattice", "seed", "particles", "gap", "size_ratio", "small_fraction"])]
         positions: Option<std::path::PathBuf>,
+        /// Crank–Nicolson diffusion at this Fourier number νΔt/h² (default: explicit
+        /// diffusion at its stability limit); far fewer steps where viscosity sets Δt.
+        #[arg(long)]
+        fourier: Option<f64>,
         #[arg(long)]
         json: bool,
     },
@@ -249,6 +253,10 @@ enum Command {
         re_omega: f64,
         #[arg(long, default_value_t = 16.0)]
         d_over_dx: f64,
+        /// Crank–Nicolson diffusion at this Fourier number νΔt/h² (default: explicit
+        /// diffusion at its stability limit); far fewer steps where viscosity sets Δt.
+        #[arg(long)]
+        fourier: Option<f64>,
         #[arg(long)]
         json: bool,
     },
@@ -676,6 +684,7 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             gap,
             sizes,
             positions,
+            fourier,
             json,
         } => {
             use ibm::arrays::Lattice;
@@ -705,7 +714,13 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 }
                 (None, None) => unreachable!("clap requires --lattice or --positions"),
             };
-            let report = ibm::arrays::periodic_array(lattice, phi, re, d_over_dx)?;
+            let report = ibm::arrays::periodic_array_with(
+                lattice,
+                phi,
+                re,
+                d_over_dx,
+                viscous_stepping(fourier),
+            )?;
             let polydisperse_laws = report
                 .force_per_species
                 .as_deref()
@@ -746,9 +761,11 @@ fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         Command::Rotate {
             re_omega,
             d_over_dx,
+            fourier,
             json,
         } => {
-            let r = ibm::arrays::rotating_sphere(re_omega, d_over_dx)?;
+            let r =
+                ibm::arrays::rotating_sphere_with(re_omega, d_over_dx, viscous_stepping(fourier))?;
             emit(json, &r, |r| {
                 format!("rotating sphere Re_omega = {}, D/h = {}: T/T_Stokes = {:.4} ({} steps, {:.1} s)", r.re_omega, r.d_over_dx, r.ratio, r.steps, r.wall_s)
             })?;
@@ -1263,4 +1280,11 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// `--fourier F`: Crank–Nicolson at νΔt/h² = F; none: explicit diffusion.
+fn viscous_stepping(fourier: Option<f64>) -> ibm::arrays::ViscousStepping {
+    fourier.map_or(ibm::arrays::ViscousStepping::Explicit, |fourier| {
+        ibm::arrays::ViscousStepping::CrankNicolson { fourier }
+    })
 }

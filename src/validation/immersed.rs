@@ -3,8 +3,11 @@
 //! `random_arrays.rs`). Reference: `validation/zick_homsy_1982.toml`.
 
 use super::{Case, Criterion, Result, Row, Tier};
-use closures::reference::{self as data, value, File};
-use ibm::arrays::{periodic_array, rotating_sphere, Lattice, PeriodicArrayReport};
+use closures::reference::{self as data, value, values, File};
+use ibm::arrays::{
+    periodic_array, periodic_array_with, rotating_sphere, rotating_sphere_with, Lattice,
+    PeriodicArrayReport, ViscousStepping,
+};
 
 pub fn cases() -> Vec<Case> {
     vec![
@@ -19,6 +22,12 @@ pub fn cases() -> Vec<Case> {
             tier: Tier::Quick,
             description: "sphere rotating at Re_ω = 0.1 in a periodic box of 6 D: torque against 8πμa³Ω at D/h 8",
             run: rotating_quick,
+        },
+        Case {
+            name: "crank-nicolson-bodies",
+            tier: Tier::Quick,
+            description: "rotating sphere (Re_ω 0.1) and SC array (c = 0.125), D/h 8: Crank–Nicolson at νΔt/h² = 1 and 2 against explicit diffusion",
+            run: crank_nicolson_bodies,
         },
         Case {
             name: "sc-stokes-d16",
@@ -233,5 +242,46 @@ fn rotating_convergence() -> Result<Vec<Row>> {
         }
         .rows(),
     );
+    Ok(rows)
+}
+
+/// The steady torque and drag with Crank–Nicolson diffusion at large Fourier numbers
+/// against the same flows with explicit diffusion (the forcing enters the Helmholtz
+/// right-hand side, then corrects the solve's slip).
+fn crank_nicolson_bodies() -> Result<Vec<Row>> {
+    let key = |k: &str| format!("crank_nicolson_bodies.{k}");
+    let tolerance = value(File::AnalyticFlows, &key("tolerance"))?;
+    let (re_omega, c, d) = (0.1, 0.125, 8.0);
+    let sphere = rotating_sphere(re_omega, d)?;
+    let array = sc(c, d)?;
+    let source = "the same flow with explicit diffusion";
+    let mut rows = Vec::new();
+    for fourier in values(File::AnalyticFlows, &key("fourier"))? {
+        let stepping = ViscousStepping::CrankNicolson { fourier };
+        let r = rotating_sphere_with(re_omega, d, stepping)?;
+        rows.push(
+            Row::new(
+                format!("T / (8πμa³Ω), rotating sphere, Crank–Nicolson at νΔt/h² = {fourier}"),
+                r.ratio,
+                Criterion::relative(sphere.ratio, tolerance),
+                source,
+            )
+            .resolution(format!("D/h {d}, {} steps (explicit: {})", r.steps, sphere.steps))
+            .cells(((6.0 * d) as usize).pow(3))
+            .wall_s(r.wall_s),
+        );
+        let r = periodic_array_with(Lattice::SimpleCubic, c, 0.0, d, stepping)?;
+        rows.push(
+            Row::new(
+                format!("K, SC array c = {c}, Crank–Nicolson at νΔt/h² = {fourier}"),
+                r.k_total,
+                Criterion::relative(array.k_total, tolerance),
+                source,
+            )
+            .resolution(format!("{}, {} steps (explicit: {})", grid(&r), r.steps, array.steps))
+            .cells(cells(&r))
+            .wall_s(r.wall_s),
+        );
+    }
     Ok(rows)
 }

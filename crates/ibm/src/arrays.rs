@@ -217,6 +217,7 @@ pub struct PeriodicArrayReport {
     pub divergence: f64,
     /// Last time step (s).
     pub dt: f64,
+    pub viscous_stepping: ViscousStepping,
     /// Relative change of K over the last 100 steps (the steady-state residual).
     pub residual: f64,
     /// Whether K settled (residual below 1e-5, 1e-7 in Stokes flow, at two checks in a
@@ -404,6 +405,46 @@ fn snap_sizes(diameters: &mut [f64]) {
     }
 }
 
+/// How an array or the rotating sphere advances viscous diffusion.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[serde(rename_all = "kebab-case", tag = "scheme")]
+pub enum ViscousStepping {
+    /// Explicit, Δt at the Fourier limit (and the CFL limit at Re > 0).
+    #[default]
+    Explicit,
+    /// Crank–Nicolson at Δt = `fourier` h²/ν (capped by the CFL limit at Re > 0): far fewer
+    /// steps where viscosity sets Δt (Stokes flow, fine grids).
+    CrankNicolson { fourier: f64 },
+}
+
+impl ViscousStepping {
+    /// A Fourier number that is positive and finite (Crank–Nicolson is stable at any).
+    fn check(self) -> Result<()> {
+        match self {
+            ViscousStepping::CrankNicolson { fourier } if !(fourier > 0.0 && fourier.is_finite()) => {
+                Err(invalid("fourier", fourier, "0 < νΔt/h² < ∞ for Crank–Nicolson diffusion"))
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// The diffusion scheme and time-step control at CFL `cfl` for kinematic viscosity
+    /// `nu` (m²/s) on spacing `h` (m).
+    fn scheme(self, cfl: f64, nu: f64, h: f64) -> (Diffusion, TimeStepControl) {
+        match self {
+            ViscousStepping::Explicit => (Diffusion::Explicit, TimeStepControl::adaptive(cfl)),
+            ViscousStepping::CrankNicolson { fourier } => (
+                Diffusion::CrankNicolson,
+                TimeStepControl::Adaptive {
+                    cfl,
+                    fourier,
+                    max_dt: fourier * h * h / nu,
+                },
+            ),
+        }
+    }
+}
+
 /// A periodic fixed array at solid fraction `phi` and Re = ρ d U_s/μ (0: Stokes flow,
 /// advection off), about `d_over_dx` cells per diameter.
 pub fn periodic_array(
@@ -412,8 +453,20 @@ pub fn periodic_array(
     re: f64,
     d_over_dx: f64,
 ) -> Result<PeriodicArrayReport> {
+    periodic_array_with(lattice, phi, re, d_over_dx, ViscousStepping::default())
+}
+
+/// [`periodic_array`] with a choice of viscous time stepping.
+pub fn periodic_array_with(
+    lattice: Lattice,
+    phi: f64,
+    re: f64,
+    d_over_dx: f64,
+    stepping: ViscousStepping,
+) -> Result<PeriodicArrayReport> {
     let start = Instant::now();
     check_array_inputs(&lattice, phi, re, d_over_dx)?;
+    stepping.check()?;
     let two_d = lattice == Lattice::Square;
     // Unit positions in a box of side 1 (fractions) and the diameters in box units.
     let mut packing = None;
@@ -501,12 +554,13 @@ pub fn periodic_array(
         1.0
     };
     let grid = Grid::new(cells, h)?;
+    let (diffusion, time_step) = stepping.scheme(0.5, mu / rho, h);
     let params = FluidParams {
         density: rho,
         viscosity: mu,
         advection: re > 0.0,
-        diffusion: Diffusion::Explicit,
-        time_step: TimeStepControl::adaptive(0.5),
+        diffusion,
+        time_step,
         mean_flow: Some(MeanFlowControl {
             axis: Axis::X,
             bulk_velocity: u_s,
@@ -653,6 +707,7 @@ pub fn periodic_array(
         forcing_residual_max: ib.max_slip / u_s,
         divergence: crate::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid()),
         dt: settled.dt,
+        viscous_stepping: stepping,
         residual: settled.residual,
         steady: settled.steady,
         k_total_ci95: settled.k_ci95,
@@ -861,6 +916,10 @@ pub struct RotateReport {
     pub torque_stokes: f64,
     /// |torque| / torque_stokes.
     pub ratio: f64,
+    pub viscous_stepping: ViscousStepping,
+    /// Last time step (s) and its Fourier number νΔt/h².
+    pub dt: f64,
+    pub fourier: f64,
     pub steps: u64,
     pub wall_s: f64,
 }
@@ -868,8 +927,18 @@ pub struct RotateReport {
 /// A sphere rotating about z at Ω in a periodic box of 6 diameters, Re_ω = Ω d²/ν
 /// (advection on for Re_ω > 0). The periodic images change the torque by O((a/L)³) ≈ 0.1 %.
 pub fn rotating_sphere(re_omega: f64, d_over_dx: f64) -> Result<RotateReport> {
+    rotating_sphere_with(re_omega, d_over_dx, ViscousStepping::default())
+}
+
+/// [`rotating_sphere`] with a choice of viscous time stepping.
+pub fn rotating_sphere_with(
+    re_omega: f64,
+    d_over_dx: f64,
+    stepping: ViscousStepping,
+) -> Result<RotateReport> {
     let start = Instant::now();
     check_d_over_dx(d_over_dx)?;
+    stepping.check()?;
     check_re("re_omega", re_omega, d_over_dx, "D", false)?;
     let box_diameters = 6.0;
     let n = (box_diameters * d_over_dx).round() as usize;
@@ -878,13 +947,13 @@ pub fn rotating_sphere(re_omega: f64, d_over_dx: f64) -> Result<RotateReport> {
     let (rho, mu) = (1.0, 1.0);
     let omega = re_omega * mu / (rho * diameter * diameter);
     let grid = Grid::new([n; 3], h)?;
-    // Explicit diffusion: Crank–Nicolson at Δt ~ h²/ν leaves a large marker slip
-    // (T/T_Stokes = 0.86 instead of 1.03 at D/h = 8), so the spin-up is paid in steps.
+    let (diffusion, time_step) = stepping.scheme(0.5, mu / rho, h);
     let params = FluidParams {
         density: rho,
         viscosity: mu,
         advection: true,
-        time_step: TimeStepControl::adaptive(0.5),
+        diffusion,
+        time_step,
         ..Default::default()
     };
     let mut fluid = Fluid::new(grid.clone(), BoundaryConditions::periodic(), params)?;
@@ -903,9 +972,10 @@ pub fn rotating_sphere(re_omega: f64, d_over_dx: f64) -> Result<RotateReport> {
     )?)?;
     let stokes = 8.0 * PI * mu * (0.5 * diameter).powi(3) * omega;
     let mut previous = f64::INFINITY;
+    let mut last = crate::StepInfo::default();
     loop {
         for _ in 0..100 {
-            fluid.step()?;
+            last = fluid.step()?;
         }
         let t = fluid.immersed().unwrap().loads()[0].torque[2];
         if (t - previous).abs() < 1e-6 * t.abs() || fluid.steps() >= 100_000 {
@@ -921,6 +991,9 @@ pub fn rotating_sphere(re_omega: f64, d_over_dx: f64) -> Result<RotateReport> {
         torque,
         torque_stokes: stokes,
         ratio: torque.abs() / stokes,
+        viscous_stepping: stepping,
+        dt: last.dt,
+        fourier: last.fourier,
         steps: fluid.steps(),
         wall_s: start.elapsed().as_secs_f64(),
     })

@@ -567,20 +567,25 @@ impl Fluid {
         self.advance_outflow(stage_dt);
         self.fill_star_ghosts();
         clock.lap(&mut self.timings.boundaries);
-        if self.params.diffusion == Diffusion::CrankNicolson {
-            self.solve_viscous_implicitly(rk.alpha * dt)?;
-            self.fill_star_ghosts();
-            clock.lap(&mut self.timings.helmholtz);
-        }
         if let Some(ib) = &mut self.immersed {
             // Moving markers sit where the body is when u* is reached, at the stage's end.
             ib.move_to(stage_end)?;
-            let refresh = ib.near_boundary();
             self.force_immersed_bodies(stage_dt, 2.0 * rk.alpha)?;
-            if refresh {
-                self.fill_star_ghosts();
-            }
             clock.lap(&mut self.timings.immersed);
+        }
+        if self.params.diffusion == Diffusion::CrankNicolson {
+            // The forcing of the explicit predictor is in the Helmholtz right-hand side, so
+            // the implicit diffusion sees the bodies (forcing after the solve instead leaves
+            // a Δt-dependent state: T/T_Stokes 0.86 for a rotating sphere at νΔt/h² = 1.5);
+            // a second forcing then removes the slip the solve leaves at the markers
+            // (Kempe & Fröhlich 2012 force the explicit estimate the same way).
+            self.solve_viscous_implicitly(rk.alpha * dt)?;
+            self.fill_star_ghosts();
+            clock.lap(&mut self.timings.helmholtz);
+            if self.immersed.is_some() {
+                self.force_immersed_bodies(stage_dt, 2.0 * rk.alpha)?;
+                clock.lap(&mut self.timings.immersed);
+            }
         }
         let rhs_mean = self.solve_pressure_correction(stage_dt)?;
         clock.lap(&mut self.timings.poisson);
@@ -702,13 +707,23 @@ impl Fluid {
 
     fn force_immersed_bodies(&mut self, stage_dt: f64, weight: f64) -> Result<()> {
         let ib = self.immersed.as_mut().expect("checked by the caller");
+        let refresh = ib.near_boundary();
+        let corrections = match self.params.diffusion {
+            Diffusion::Explicit => ib.params.corrections,
+            Diffusion::CrankNicolson => ib.params.corrections_crank_nicolson,
+        };
         ib.force_stage(
             &mut self.work.velocity_star,
             self.components,
             stage_dt,
             weight,
             self.params.density,
-        )
+            corrections,
+        )?;
+        if refresh {
+            self.fill_star_ghosts();
+        }
+        Ok(())
     }
 
     fn solve_pressure_correction(&mut self, stage_dt: f64) -> Result<f64> {

@@ -32,6 +32,7 @@
 //! [forcing]
 //! kernel = "roma3"            # or "peskin4"
 //! corrections = 2
+//! corrections_crank_nicolson = 4   # with [fluid] diffusion = "crank-nicolson"
 //! retraction = 0.3            # r_d / h
 //!
 //! [[bodies]]
@@ -206,12 +207,17 @@ pub struct ForcingSpec {
     pub kernel: KernelSpec,
     #[serde(default = "default_corrections")]
     pub corrections: usize,
+    #[serde(default = "default_corrections_crank_nicolson")]
+    pub corrections_crank_nicolson: usize,
     #[serde(default = "default_retraction")]
     pub retraction: f64,
 }
 
 fn default_corrections() -> usize {
     ForcingParams::default().corrections
+}
+fn default_corrections_crank_nicolson() -> usize {
+    ForcingParams::default().corrections_crank_nicolson
 }
 fn default_retraction() -> f64 {
     ForcingParams::default().retraction
@@ -222,6 +228,7 @@ impl Default for ForcingSpec {
         ForcingSpec {
             kernel: KernelSpec::default(),
             corrections: default_corrections(),
+            corrections_crank_nicolson: default_corrections_crank_nicolson(),
             retraction: default_retraction(),
         }
     }
@@ -414,12 +421,20 @@ impl Scene {
                 }
             }
         }
-        if self.forcing.corrections > 10 {
-            return Err(invalid(
-                "forcing.corrections",
-                self.forcing.corrections,
-                "0 ..= 10 correction passes (Breugem 2012 uses 2)",
-            ));
+        for (key, passes) in [
+            ("forcing.corrections", self.forcing.corrections),
+            (
+                "forcing.corrections_crank_nicolson",
+                self.forcing.corrections_crank_nicolson,
+            ),
+        ] {
+            if passes > 10 {
+                return Err(invalid(
+                    key,
+                    passes,
+                    "0 ..= 10 correction passes (Breugem 2012 uses 2)",
+                ));
+            }
         }
         if let Some(t) = self.stop.end_time {
             if !(t.is_finite() && t > 0.0) {
@@ -504,6 +519,7 @@ impl Scene {
                 KernelSpec::Peskin4 => Kernel::Peskin4,
             },
             corrections: self.forcing.corrections,
+            corrections_crank_nicolson: self.forcing.corrections_crank_nicolson,
             retraction: self.forcing.retraction,
         };
         let bodies = self.bodies()?;

@@ -3,7 +3,8 @@
 //! staggered grid and the markers.
 //!
 //! [`ImmersedBoundaries`] applies multi-direct forcing to the predicted velocity inside
-//! each RK3 stage (before the projection): one forcing pass plus `corrections` passes,
+//! each RK3 stage (before the projection; with Crank–Nicolson diffusion once before and
+//! once after the Helmholtz solve): one forcing pass plus `corrections` passes,
 //! each interpolating the current u*, setting F_l = (U_body − U_l)/(2αΔt) at every
 //! marker, spreading it and adding it to u*. The force the fluid exerts on a body is the
 //! reaction −ρ Σ_l F_l ΔV_l (summed over the passes), averaged over the step with the
@@ -30,8 +31,14 @@ use markers::MarkerSet;
 #[derive(Clone, Copy, Debug)]
 pub struct ForcingParams {
     pub kernel: Kernel,
-    /// Correction passes after the first forcing pass (Breugem 2012: 2).
+    /// Correction passes after the first forcing pass, explicit diffusion (Breugem 2012: 2).
     pub corrections: usize,
+    /// The same with Crank–Nicolson diffusion, which forces twice per stage (the explicit
+    /// predictor, then the Helmholtz solution) at a Δt ten times the explicit one, so the
+    /// first pass starts from a larger slip: with 2 passes the steady torque on a rotating
+    /// sphere and the drag of an SC array fall 2.5 % at νΔt/h² = 2, with 4 they stay
+    /// within 0.6 % of their explicit-diffusion values (the README's Crank–Nicolson study).
+    pub corrections_crank_nicolson: usize,
     /// Marker retraction r_d / h (default 0.3).
     pub retraction: f64,
 }
@@ -41,6 +48,7 @@ impl Default for ForcingParams {
         ForcingParams {
             kernel: Kernel::Roma3,
             corrections: 2,
+            corrections_crank_nicolson: 4,
             retraction: markers::DEFAULT_RETRACTION,
         }
     }
@@ -439,9 +447,9 @@ impl ImmersedBoundaries {
     }
 
     /// Multi-direct forcing of the predicted velocity `star` over one stage of length
-    /// `stage_dt`; `weight` = 2α_k for the step average; `density` ρ (kg/m³). Each pass
-    /// interpolates every marker from the same field (in parallel), then spreads all the
-    /// forces.
+    /// `stage_dt`, one pass plus `corrections`; `weight` = 2α_k for the step average;
+    /// `density` ρ (kg/m³). Each pass interpolates every marker from the same field (in
+    /// parallel), then spreads all the forces.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn force_stage(
         &mut self,
@@ -450,10 +458,11 @@ impl ImmersedBoundaries {
         stage_dt: f64,
         weight: f64,
         density: f64,
+        corrections: usize,
     ) -> Result<()> {
         use rayon::prelude::*;
         let mut slip: f64 = 0.0;
-        for pass in 0..=self.params.corrections {
+        for pass in 0..=corrections {
             // Interpolation: parallel over bodies and, within a body, over markers (one
             // rayon job per pass, not one per body: dense arrays have many small bodies).
             let fields = [star[0].data(), star[1].data(), star[2].data()];
@@ -487,7 +496,7 @@ impl ImmersedBoundaries {
                         .reduce(|| 0.0, f64::max)
                 })
                 .reduce(|| 0.0, f64::max);
-            if pass == self.params.corrections {
+            if pass == corrections {
                 slip = pass_slip;
             }
             // Spreading: the components are independent fields, so they are spread in
