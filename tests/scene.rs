@@ -164,8 +164,10 @@ viscosity = {viscosity}
 body_force = [{force}, 0.0, 0.0]
 [time]
 cfl = {cfl}
+max_dt = {max_dt}
 [forcing]
 corrections = {corrections}
+corrections_crank_nicolson = {corrections_cn}
 retraction = {retraction}
 [[bodies]]
 shape = "sphere"
@@ -180,7 +182,7 @@ max_steps = {max_steps}
 
     /// (placeholder, valid value, the key an error must name; `a|b`: either, where a valid
     /// value makes another key inconsistent — a cell of 1e-300 m puts the body outside).
-    const FLOATS: [(&str, &str, &str); 15] = [
+    const FLOATS: [(&str, &str, &str); 16] = [
         ("spacing", "0.5", "spacing|radius|centre"),
         ("origin", "0.0", "origin|centre"),
         ("inflow", "1.0", "x_low"),
@@ -189,6 +191,7 @@ max_steps = {max_steps}
         ("viscosity", "0.05", "viscosity"),
         ("force", "0.0", "body_force"),
         ("cfl", "0.5", "cfl"),
+        ("max_dt", "1.0", "max_dt"),
         ("retraction", "0.3", "retraction"),
         ("radius", "1.0", "radius|centre"),
         ("cx0", "4.1", "centre"),
@@ -197,8 +200,9 @@ max_steps = {max_steps}
         ("end_time", "1.0", "end_time"),
         ("cx", "24", "cells|centre"),
     ];
-    const INTEGERS: [(&str, &str, &str); 2] = [
+    const INTEGERS: [(&str, &str, &str); 3] = [
         ("corrections", "2", "corrections"),
+        ("corrections_cn", "4", "corrections_crank_nicolson"),
         ("max_steps", "10", "max_steps"),
     ];
 

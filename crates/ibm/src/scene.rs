@@ -27,6 +27,7 @@
 //! [time]                      # adaptive step by default ...
 //! cfl = 0.5
 //! fourier = 0.15              # explicit diffusion only
+//! # max_dt = 1e-3            # cap on the adaptive step (s)
 //! # dt = 1e-3                # ... or a fixed Δt (s), alone
 //!
 //! [forcing]
@@ -179,13 +180,15 @@ fn yes() -> bool {
 }
 
 /// Time stepping: adaptive (`cfl`, default 0.5; `fourier`, default 0.15, explicit
-/// diffusion only) or a fixed `dt`; giving `dt` with `cfl` or `fourier` is an error, as is
-/// `fourier` with Crank–Nicolson diffusion (nothing would use it).
+/// diffusion only; `max_dt` (s), default none, a cap that Crank–Nicolson runs without a
+/// velocity scale need) or a fixed `dt`; giving `dt` with `cfl`, `fourier` or `max_dt` is
+/// an error, as is `fourier` with Crank–Nicolson diffusion (nothing would use it).
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TimeSpec {
     pub cfl: Option<f64>,
     pub fourier: Option<f64>,
+    pub max_dt: Option<f64>,
     pub dt: Option<f64>,
 }
 
@@ -354,12 +357,18 @@ impl Scene {
     /// `[time]` as a step control, refusing keys that would be ignored.
     fn time_step_control(&self) -> Result<TimeStepControl> {
         let t = &self.time;
-        if let (Some(dt), true) = (t.dt, t.cfl.is_some() || t.fourier.is_some()) {
+        if let (Some(dt), true) = (
+            t.dt,
+            t.cfl.is_some() || t.fourier.is_some() || t.max_dt.is_some(),
+        ) {
             return Err(invalid(
                 "time.dt",
                 dt,
-                "alone: a fixed dt replaces the adaptive step, whose `cfl` and `fourier` would be ignored (give one or the other)",
+                "alone: a fixed dt replaces the adaptive step, whose `cfl`, `fourier` and `max_dt` would be ignored (give one or the other)",
             ));
+        }
+        if let Some(max_dt) = t.max_dt.filter(|m| !(m.is_finite() && *m > 0.0)) {
+            return Err(invalid("time.max_dt", max_dt, "a finite cap > 0 s"));
         }
         if let (Some(fourier), DiffusionSpec::CrankNicolson) = (t.fourier, self.fluid.diffusion) {
             return Err(invalid(
@@ -373,7 +382,7 @@ impl Scene {
             None => TimeStepControl::Adaptive {
                 cfl: t.cfl.unwrap_or(DEFAULT_CFL),
                 fourier: t.fourier.unwrap_or(DEFAULT_FOURIER),
-                max_dt: f64::INFINITY,
+                max_dt: t.max_dt.unwrap_or(f64::INFINITY),
             },
         })
     }
