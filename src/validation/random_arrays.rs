@@ -464,26 +464,43 @@ fn within_laws(phi: f64, re: f64, accuracy: f64, standard_error: f64) -> Result<
 const FINITE_RE_LAWS: [&str; 3] = ["beetstra", "tenneti", "tang"];
 const LAWS_SOURCE: &str = "spread of Beetstra (2007), Tenneti (2011), Tang (2015)";
 
-fn three_grids(key: &str) -> Result<[f64; 3]> {
-    let grids = values(File::RandomArrays, key)?;
-    grids.as_slice().try_into().map_err(|_| {
-        super::Error::Reference(format!(
-            "{}: {key} needs three grids",
-            File::RandomArrays.name()
-        ))
-    })
+/// Packings and grids of a corrected-mean study, from one section of the data file.
+struct Design {
+    particles: usize,
+    seeds: Vec<f64>,
+    min_gap: f64,
+    grids: [f64; 3],
+}
+
+impl Design {
+    fn read(section: &str) -> Result<Self> {
+        let key = |k: &str| format!("{section}.{k}");
+        let grids = values(File::RandomArrays, &key("d_over_dx"))?;
+        Ok(Design {
+            particles: value(File::RandomArrays, &key("particles"))? as usize,
+            seeds: values(File::RandomArrays, &key("seeds"))?,
+            min_gap: value(File::RandomArrays, &key("min_gap"))?,
+            grids: grids.as_slice().try_into().map_err(|_| {
+                super::Error::Reference(format!(
+                    "{}: {section}.d_over_dx needs three grids",
+                    File::RandomArrays.name()
+                ))
+            })?,
+        })
+    }
+
+    fn run(&self, phi: f64, re: f64) -> Result<CorrectedMean> {
+        CorrectedMean::run(phi, re, self.particles, &self.seeds, self.min_gap, self.grids)
+    }
 }
 
 fn random_stokes() -> Result<Vec<Row>> {
     let key = |k: &str| format!("stokes.{k}");
-    let particles = value(File::RandomArrays, &key("particles"))? as usize;
-    let seeds = values(File::RandomArrays, &key("seeds"))?;
-    let min_gap = value(File::RandomArrays, &key("min_gap"))?;
-    let grids = three_grids(&key("d_over_dx"))?;
+    let design = Design::read("stokes")?;
     let tolerance = value(File::RandomArrays, &key("tolerance"))?;
     let mut rows = Vec::new();
     for phi in values(File::RandomArrays, &key("phi"))? {
-        let point = CorrectedMean::run(phi, 0.0, particles, &seeds, min_gap, grids)?;
+        let point = design.run(phi, 0.0)?;
         let reference = drag_model("beetstra")?.evaluate(0.0, phi)?.f_drag;
         let criterion = Criterion::relative(
             reference,
@@ -496,15 +513,12 @@ fn random_stokes() -> Result<Vec<Row>> {
 
 fn random_finite_re() -> Result<Vec<Row>> {
     let key = |k: &str| format!("finite_re.{k}");
-    let particles = value(File::RandomArrays, &key("particles"))? as usize;
-    let seeds = values(File::RandomArrays, &key("seeds"))?;
-    let min_gap = value(File::RandomArrays, &key("min_gap"))?;
-    let grids = three_grids(&key("d_over_dx"))?;
+    let design = Design::read("finite_re")?;
     let accuracy = value(File::RandomArrays, &key("law_accuracy"))?;
     let mut rows = Vec::new();
     for phi in values(File::RandomArrays, &key("phi"))? {
         for re in values(File::RandomArrays, &key("re"))? {
-            let point = CorrectedMean::run(phi, re, particles, &seeds, min_gap, grids)?;
+            let point = design.run(phi, re)?;
             let criterion = within_laws(phi, re, accuracy, point.corrected_standard_error())?;
             let centre = match criterion {
                 Criterion::Absolute { reference, .. } => Some(reference),
