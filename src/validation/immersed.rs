@@ -266,7 +266,10 @@ fn crank_nicolson_bodies() -> Result<Vec<Row>> {
                 Criterion::relative(sphere.ratio, tolerance),
                 source,
             )
-            .resolution(format!("D/h {d}, {} steps (explicit: {})", r.steps, sphere.steps))
+            .resolution(format!(
+                "D/h {d}, {} steps (explicit: {})",
+                r.steps, sphere.steps
+            ))
             .cells(((6.0 * d) as usize).pow(3))
             .wall_s(r.wall_s),
         );
@@ -278,7 +281,12 @@ fn crank_nicolson_bodies() -> Result<Vec<Row>> {
                 Criterion::relative(array.k_total, tolerance),
                 source,
             )
-            .resolution(format!("{}, {} steps (explicit: {})", grid(&r), r.steps, array.steps))
+            .resolution(format!(
+                "{}, {} steps (explicit: {})",
+                grid(&r),
+                r.steps,
+                array.steps
+            ))
             .cells(cells(&r))
             .wall_s(r.wall_s),
         );

@@ -363,7 +363,11 @@ impl CorrectedMean {
     }
 
     fn wall_s(&self) -> f64 {
-        self.coarse.iter().chain(&self.study[1..]).map(|r| r.wall_s).sum()
+        self.coarse
+            .iter()
+            .chain(&self.study[1..])
+            .map(|r| r.wall_s)
+            .sum()
     }
 
     fn unsteady_runs(&self) -> usize {
@@ -436,7 +440,10 @@ impl CorrectedMean {
                 criterion,
                 source,
             )
-            .resolution(format!("{coarse_grid}, {} packings, corrected", self.coarse.len()))
+            .resolution(format!(
+                "{coarse_grid}, {} packings, corrected",
+                self.coarse.len()
+            ))
             .cells(cells(&self.study[2]))
             .wall_s(self.wall_s()),
         ]
@@ -452,7 +459,9 @@ fn within_laws(phi: f64, re: f64, accuracy: f64, standard_error: f64) -> Result<
         .collect::<Result<Vec<f64>>>()?;
     let (lo, hi) = f
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     let centre = 0.5 * (lo + hi);
     Ok(Criterion::absolute(
         centre,
@@ -490,7 +499,14 @@ impl Design {
     }
 
     fn run(&self, phi: f64, re: f64) -> Result<CorrectedMean> {
-        CorrectedMean::run(phi, re, self.particles, &self.seeds, self.min_gap, self.grids)
+        CorrectedMean::run(
+            phi,
+            re,
+            self.particles,
+            &self.seeds,
+            self.min_gap,
+            self.grids,
+        )
     }
 }
 
@@ -562,10 +578,7 @@ fn random_speed_vs_error() -> Result<Vec<Row>> {
         .map(|&d| array(particles, seeds[0], d))
         .collect::<std::result::Result<Vec<_>, _>>()?;
     let fine = [&runs[1], &runs[2], &runs[3]];
-    let extrapolation = super::richardson(
-        fine.map(|r| r.d_over_dx),
-        fine.map(|r| r.f_drag),
-    );
+    let extrapolation = super::richardson(fine.map(|r| r.d_over_dx), fine.map(|r| r.f_drag));
     let (order, limit) = extrapolation.unwrap_or((f64::NAN, f64::NAN));
     let mut rows: Vec<Row> = runs
         .iter()
@@ -584,10 +597,7 @@ fn random_speed_vs_error() -> Result<Vec<Row>> {
         })
         .collect();
     let wall: f64 = runs.iter().map(|r| r.wall_s).sum();
-    let study = format!(
-        "D/h {:.1}–{:.1}",
-        fine[0].d_over_dx, fine[2].d_over_dx
-    );
+    let study = format!("D/h {:.1}–{:.1}", fine[0].d_over_dx, fine[2].d_over_dx);
     rows.push(
         Row::new(
             format!("observed order, drag-only F of packing 1, φ {phi}, Re {re}"),

@@ -1,0 +1,236 @@
+//! Calibration campaigns: `calibrate drag-curve`, `calibrate arrays`.
+
+use super::bodies::{binary_mixture, MixtureArgs};
+use super::{emit, CliResult};
+use clap::{Subcommand, ValueEnum};
+
+#[derive(Subcommand)]
+pub enum CalibrateCommand {
+    /// Isolated-sphere C_d over Re vs Stokes, Schiller–Naumann, Clift–Grace–Weber,
+    /// Haider–Levenspiel and Fornberg: results.csv/json, drag_curve.svg, report.md in --out.
+    DragCurve {
+        /// Reynolds numbers (default 10,20,50,100,200,300; --quick: 20,100,200).
+        #[arg(long, value_delimiter = ',')]
+        re: Option<Vec<f64>>,
+        /// Cells per diameter (default 16; --quick: 10).
+        #[arg(long)]
+        d_over_dx: Option<f64>,
+        /// Coarse grid, compact 12 x 8 x 8 D domain, three Re: minutes on two cores.
+        #[arg(long)]
+        quick: bool,
+        /// Domain LX,LY,LZ in diameters (default 15,10,10; --quick 12,8,8).
+        #[arg(long, value_delimiter = ',')]
+        domain: Option<Vec<f64>>,
+        /// Per point, the coarsest D/h (8 ... 32) whose estimated C_d error is below E,
+        /// from pilot runs at D/h 6 and 8 and the order measured for arrays (replaces --d-over-dx).
+        #[arg(long)]
+        target_error: Option<f64>,
+        #[arg(long)]
+        out: std::path::PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+    /// Periodic fixed-array sweep over phi and Re: drag in both conventions, compared with
+    /// the dense laws (random) or Zick & Homsy (SC, Stokes); Tenneti-form fit for random.
+    Arrays {
+        #[arg(long, value_enum)]
+        lattice: CampaignLattice,
+        #[arg(long, value_delimiter = ',', required = true)]
+        phi: Vec<f64>,
+        #[arg(long, value_delimiter = ',', required = true)]
+        re: Vec<f64>,
+        #[arg(long, default_value_t = 16.0)]
+        d_over_dx: f64,
+        /// Random arrays: packings per point (default 3).
+        #[arg(long)]
+        realisations: Option<usize>,
+        /// Random arrays: spheres per packing (>= 30, default 30).
+        #[arg(long)]
+        particles: Option<usize>,
+        /// Random arrays: minimum surface gap in diameters (default per φ as for `array`).
+        #[arg(long)]
+        gap: Option<f64>,
+        #[command(flatten)]
+        sizes: MixtureArgs,
+        #[arg(long)]
+        out: std::path::PathBuf,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum CampaignLattice {
+    Sc,
+    Fcc,
+    Random,
+    /// Random packings of two sphere sizes (--size-ratio, --small-fraction).
+    Bidisperse,
+}
+
+pub fn run(command: CalibrateCommand) -> CliResult {
+    use closures::campaign::{arrays, drag_curve, Progress};
+    use indicatif::{ProgressBar, ProgressStyle};
+    match command {
+        CalibrateCommand::Arrays {
+            lattice,
+            phi,
+            re,
+            d_over_dx,
+            realisations,
+            particles,
+            gap,
+            sizes,
+            out,
+            json,
+        } => {
+            let kind = match lattice {
+                CampaignLattice::Sc => arrays::ArrayKind::Sc,
+                CampaignLattice::Fcc => arrays::ArrayKind::Fcc,
+                CampaignLattice::Random => arrays::ArrayKind::Random,
+                CampaignLattice::Bidisperse => arrays::ArrayKind::Bidisperse,
+            };
+            if !kind.is_random() && (realisations.is_some() || particles.is_some() || gap.is_some())
+            {
+                return Err("--realisations, --particles and --gap apply to --lattice random and bidisperse only (an ordered lattice has one realisation of one sphere per site)".into());
+            }
+            let mixture = binary_mixture(kind == arrays::ArrayKind::Bidisperse, sizes)?;
+            let params = arrays::ArraysParams {
+                kind,
+                phi,
+                re,
+                d_over_dx,
+                realisations: realisations.unwrap_or(3),
+                particles: particles.unwrap_or(if mixture.is_some() { 60 } else { 30 }),
+                min_gap: gap,
+                mixture,
+                out,
+            };
+            let bar = ProgressBar::new_spinner().with_style(
+                ProgressStyle::with_template("{spinner} {prefix} ({elapsed} elapsed)")
+                    .expect("valid template"),
+            );
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            let results = arrays::run(&params, |p| match p {
+                Progress::Started {
+                    index,
+                    total,
+                    label,
+                } => bar.set_prefix(format!("[{}/{}] {label}", index + 1, total)),
+                Progress::Step { .. } => {}
+                Progress::Finished {
+                    label,
+                    skipped,
+                    wall_s,
+                } => bar.println(format!(
+                    "{label}: {} in {wall_s:.1} s",
+                    if skipped { "already done" } else { "finished" }
+                )),
+            })?;
+            bar.finish_and_clear();
+            emit(json, &results, |r| {
+                let mut s = format!(
+                    "{:>6} {:>6} {:>10} {:>8} {:>10}\n",
+                    "phi", "Re", "F_drag", "s.d.", "F_total"
+                );
+                for p in &r.points {
+                    s += &format!(
+                        "{:>6} {:>6} {:>10.4} {:>8.4} {:>10.4}\n",
+                        p.phi, p.re, p.f_drag, p.f_drag_sd, p.f_total
+                    );
+                }
+                s + &format!("files in {}", params.out.display())
+            })?;
+        }
+        CalibrateCommand::DragCurve {
+            re,
+            d_over_dx,
+            quick,
+            domain,
+            target_error,
+            out,
+            json,
+        } => {
+            let mut params = if quick {
+                drag_curve::DragCurveParams::quick(out)
+            } else {
+                drag_curve::DragCurveParams::full(out)
+            };
+            if let Some(re) = re {
+                params.re = re;
+            }
+            if let Some(d) = d_over_dx {
+                params.d_over_dx = d;
+            }
+            if let Some(e) = target_error {
+                if !(e > 0.0 && e < 1.0) {
+                    return Err(format!("--target-error {e}: a relative error in (0, 1)").into());
+                }
+                params.target_error = Some(e);
+            }
+            if let Some(d) = domain {
+                if d.len() != 3 {
+                    return Err(format!("--domain {d:?}: give LX,LY,LZ in diameters").into());
+                }
+                params.domain = [d[0], d[1], d[2]];
+                params.upstream = params.upstream.min(d[0] / 3.0);
+            }
+            let bar = ProgressBar::new(1000).with_style(
+                ProgressStyle::with_template(
+                    "{prefix} [{bar:30}] t = {msg} ({elapsed} elapsed, ETA {eta})",
+                )
+                .expect("valid template")
+                .progress_chars("=> "),
+            );
+            let points = drag_curve::run(&params, |p| match p {
+                Progress::Started {
+                    index,
+                    total,
+                    label,
+                } => {
+                    bar.reset();
+                    bar.set_prefix(format!("[{}/{}] {label}", index + 1, total));
+                }
+                Progress::Step {
+                    time,
+                    max_time,
+                    value,
+                } => {
+                    bar.set_position((1000.0 * time / max_time).min(1000.0) as u64);
+                    bar.set_message(format!("{time:.1} D/U, C_d {value:.4}"));
+                }
+                Progress::Finished {
+                    label,
+                    skipped,
+                    wall_s,
+                } => {
+                    bar.println(format!(
+                        "{label}: {} in {wall_s:.1} s",
+                        if skipped { "already done" } else { "finished" }
+                    ));
+                }
+            })?;
+            bar.finish_and_clear();
+            emit(json, &points, |points| {
+                let mut s = format!(
+                    "{:>6} {:>8} {:>8} {:>8} {:>8} {:>6} {:>8}\n",
+                    "Re", "C_d", "CGW", "SN", "Fornberg", "D/h", "wall s"
+                );
+                for p in points {
+                    s += &format!(
+                        "{:>6} {:>8.4} {:>8.4} {:>8.4} {:>8} {:>6} {:>8.1}\n",
+                        p.re,
+                        p.cd,
+                        p.correlation("clift-grace-weber").unwrap_or(f64::NAN),
+                        p.correlation("schiller-naumann").unwrap_or(f64::NAN),
+                        p.reference.map_or("-".into(), |c| format!("{c:.4}")),
+                        p.d_over_dx,
+                        p.wall_s
+                    );
+                }
+                s + &format!("files in {}", params.out.display())
+            })?;
+        }
+    }
+    Ok(())
+}
