@@ -421,8 +421,14 @@ impl ViscousStepping {
     /// A Fourier number that is positive and finite (Crank–Nicolson is stable at any).
     fn check(self) -> Result<()> {
         match self {
-            ViscousStepping::CrankNicolson { fourier } if !(fourier > 0.0 && fourier.is_finite()) => {
-                Err(invalid("fourier", fourier, "0 < νΔt/h² < ∞ for Crank–Nicolson diffusion"))
+            ViscousStepping::CrankNicolson { fourier }
+                if !(fourier > 0.0 && fourier.is_finite()) =>
+            {
+                Err(invalid(
+                    "fourier",
+                    fourier,
+                    "0 < νΔt/h² < ∞ for Crank–Nicolson diffusion",
+                ))
             }
             _ => Ok(()),
         }
@@ -612,7 +618,9 @@ pub fn periodic_array_with(
     } else {
         3.0 * PI * mu * diameter * u_s * mean_volume_ratio
     };
-    let k_of = |loads: &[BodyLoads]| loads.iter().map(|l| l.force[0]).sum::<f64>() / (n as f64 * unit_force);
+    let k_of = |loads: &[BodyLoads]| {
+        loads.iter().map(|l| l.force[0]).sum::<f64>() / (n as f64 * unit_force)
+    };
     let convergence = Convergence {
         steady_tolerance: if re > 0.0 { 1e-5 } else { 1e-7 },
         settle_time: (re > 0.0).then_some(SETTLE_FLOW_TIMES * diameter / u_s),

@@ -9,7 +9,11 @@ use ibm::arrays::{periodic_array, Lattice};
 #[test]
 fn unsteady_array_reports_time_means() {
     let r = periodic_array(Lattice::Square, 0.05, 100.0, 8.0).unwrap();
-    assert!(!r.steady, "phi 0.05 Re 100 settled (residual {})", r.residual);
+    assert!(
+        !r.steady,
+        "phi 0.05 Re 100 settled (residual {})",
+        r.residual
+    );
     let [start, end] = r.averaging_window.expect("an unsteady run has a window");
     assert!(
         (end - r.time).abs() < 1e-9 && start >= 0.5 * end && start < 0.6 * end,
@@ -26,7 +30,10 @@ fn unsteady_array_reports_time_means() {
     // The force balance holds step by step (the bulk velocity is held fixed), so it holds
     // for the time means to the O(Δt) of integrating end-of-step loads.
     let balance = (r.k_pressure_gradient - r.k_total).abs() / r.k_total;
-    assert!(balance < 1e-4, "mean loads off the mean force balance by {balance}");
+    assert!(
+        balance < 1e-4,
+        "mean loads off the mean force balance by {balance}"
+    );
 }
 
 /// Stokes flow through a simple cubic array is steady: the last step's loads, no window.

@@ -689,7 +689,12 @@ fn report(r: &ArraysResults) -> String {
         .points
         .iter()
         .filter(|p| p.unsteady_runs > 0)
-        .map(|p| format!("φ {} Re {} ({} of {})", p.phi, p.re, p.unsteady_runs, p.realisations))
+        .map(|p| {
+            format!(
+                "φ {} Re {} ({} of {})",
+                p.phi, p.re, p.unsteady_runs, p.realisations
+            )
+        })
         .collect();
     if !unsteady.is_empty() {
         s += &format!(
