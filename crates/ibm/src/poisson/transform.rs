@@ -151,7 +151,13 @@ impl LineTransform {
                 }
                 _ => p.process_dst4_with_scratch(line, &mut s.real_scratch),
             },
-            Plan::Dst1(p) => p.process_dst1_with_scratch(line, &mut s.real_scratch),
+            Plan::Dst1(p) => {
+                // rustdct's DST-I reads its scratch before writing all of it (n = 31, 47:
+                // what a call leaves there doubles the next call's error), so it starts
+                // from zeros every time.
+                s.real_scratch.fill(0.0);
+                p.process_dst1_with_scratch(line, &mut s.real_scratch)
+            }
         }
     }
 
@@ -238,6 +244,36 @@ fn unpack_half_complex(line: &[f64], spectrum: &mut [Complex<f64>]) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Repeated DST-I transforms through one scratch stay exact (rustdct 0.7's DST-I of
+    /// lengths such as 31 and 47 reads the scratch a previous call left: the error doubled
+    /// with every call, to 1e29 within a Helmholtz solve of a 48³ walled box).
+    #[test]
+    fn repeated_dst1_through_one_scratch_is_exact() {
+        let face = LineBc::new(LineLocation::Face, End::Dirichlet, End::Dirichlet);
+        for n in [9usize, 31, 47, 48, 63] {
+            let t = LineTransform::new(face, n, 0.125).unwrap();
+            let mut s = t.scratch();
+            for call in 0..200 {
+                let x: Vec<f64> = (0..n)
+                    .map(|i| (((i + call * 13) * 31 + 7) % 97) as f64 / 97.0 - 0.4)
+                    .collect();
+                let mut y = x.clone();
+                t.forward(&mut y, &mut s);
+                let worst = (0..n)
+                    .map(|k| {
+                        let exact: f64 = (0..n)
+                            .map(|j| {
+                                x[j] * (PI * ((j + 1) * (k + 1)) as f64 / (n + 1) as f64).sin()
+                            })
+                            .sum();
+                        (exact - y[k]).abs()
+                    })
+                    .fold(0.0, f64::max);
+                assert!(worst < 1e-12, "n {n}, call {call}: error {worst:e}");
+            }
+        }
+    }
 
     /// Apply the 1-D second difference (times h²) with the line's end conditions.
     fn apply_second_difference(bc: LineBc, x: &[f64]) -> Vec<f64> {
