@@ -22,6 +22,22 @@ impl Shape {
     }
 }
 
+/// How a body's velocity evolves.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Motion {
+    /// Velocity and spin as given (fixed, spinning, translating, or replaced from outside
+    /// between steps).
+    #[default]
+    Prescribed,
+    /// Driven by the fluid: the spin follows the hydrodynamic torque, I dω/dt = T, updated
+    /// after every RK3 stage from the forcing's reaction and the change of the fluid's
+    /// angular momentum inside the body (Breugem 2012, eq. 14), which keeps density ratios
+    /// near 1 stable; `density` of the body (kg/m³). Only the centre held in place
+    /// (`fixed_position`, a sphere free to spin in a shear flow) is implemented so far:
+    /// free translation, gravity and contacts come with issue 12.
+    Free { density: f64 },
+}
+
 /// Where a body is and how fast it moves (SI units).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Kinematics {
@@ -42,6 +58,7 @@ pub struct Body {
     pub velocity: [f64; 3],
     /// Angular velocity ω (rad/s) about the centre.
     pub angular_velocity: [f64; 3],
+    pub motion: Motion,
 }
 
 impl Body {
@@ -52,6 +69,26 @@ impl Body {
             centre,
             velocity: [0.0; 3],
             angular_velocity: [0.0; 3],
+            motion: Motion::Prescribed,
+        }
+    }
+
+    /// The same body with its motion (e.g. free to rotate, [`Motion::Free`]).
+    pub fn with_motion(self, motion: Motion) -> Self {
+        Body { motion, ..self }
+    }
+
+    /// Moment of inertia about any axis through the centre (kg m²) of a sphere of density
+    /// ρ_p, (8/15)πρ_p R⁵, or of a disc `thickness` thick (the 2-D grid's cell),
+    /// (1/2)πρ_p R⁴ thickness.
+    pub fn moment_of_inertia(&self, density: f64, thickness: f64) -> f64 {
+        match self.shape {
+            Shape::Sphere { radius } => {
+                8.0 / 15.0 * std::f64::consts::PI * density * radius.powi(5)
+            }
+            Shape::Cylinder { radius } => {
+                0.5 * std::f64::consts::PI * density * radius.powi(4) * thickness
+            }
         }
     }
 

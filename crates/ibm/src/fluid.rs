@@ -593,6 +593,9 @@ impl Fluid {
         self.update_pressure(rk.alpha * dt);
         self.hold_mean_flow(stage_dt, dt);
         clock.lap(&mut self.timings.projection);
+        if let Some(ib) = &mut self.immersed {
+            ib.advance_free_bodies(&self.velocity, stage_dt, self.params.density);
+        }
         self.fill_ghosts();
         clock.lap(&mut self.timings.boundaries);
         Ok(rhs_mean)

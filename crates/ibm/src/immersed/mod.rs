@@ -20,7 +20,7 @@
 pub mod kernel;
 pub mod markers;
 
-use crate::body::{Body, Kinematics, Shape};
+use crate::body::{Body, Kinematics, Motion, Shape};
 use crate::error::{invalid, Result};
 use crate::field::Field;
 use crate::grid::{Axis, Grid, Location};
@@ -131,6 +131,11 @@ pub struct ImmersedBoundaries {
     internal_momentum: Option<Vec<([f64; 3], [f64; 3])>>,
     /// The buffer the next measurement is written into.
     momentum_scratch: Vec<([f64; 3], [f64; 3])>,
+    /// Free bodies: the forcing's reaction torque over the current stage (N m, summed over
+    /// the passes), and the fluid's angular momentum per unit density inside each body at
+    /// the end of the last stage (m⁵/s; None until measured).
+    stage_torque: Vec<[f64; 3]>,
+    stage_angular_momentum: Option<Vec<[f64; 3]>>,
 }
 
 impl ImmersedBoundaries {
@@ -153,6 +158,7 @@ impl ImmersedBoundaries {
         let mut markers = Vec::new();
         for (b, body) in bodies.iter().enumerate() {
             check_kinematics(grid, b, &body.kinematics())?;
+            check_motion(b, body)?;
             let r = body.shape.radius();
             if !(r > grid.h && r.is_finite()) {
                 return Err(invalid(
@@ -208,6 +214,8 @@ impl ImmersedBoundaries {
             interior: Vec::new(),
             internal_momentum: None,
             momentum_scratch: Vec::with_capacity(n),
+            stage_torque: vec![[0.0; 3]; n],
+            stage_angular_momentum: None,
         })
     }
 
@@ -412,6 +420,7 @@ impl ImmersedBoundaries {
             angular_velocity: k.angular_velocity,
             ..self.bodies[b]
         };
+        check_motion(b, &placed)?;
         fits_bounded_faces(grid, periodic, b, &placed)?;
         let previous = std::mem::replace(&mut self.bodies[b], placed);
         if !placed.translates() {
@@ -517,6 +526,7 @@ impl ImmersedBoundaries {
                 });
             for (b, set) in self.markers.iter().enumerate() {
                 let acc = &mut self.accumulating[b];
+                let free = matches!(self.bodies[b].motion, Motion::Free { .. });
                 for (o, f) in set.offsets.iter().zip(&self.scratch[b]) {
                     // Reaction on the body: −ρ F ΔV, and its moment about the centre.
                     let fb = f.map(|v| -density * v * set.volume);
@@ -528,6 +538,11 @@ impl ImmersedBoundaries {
                     for a in 0..3 {
                         acc.force[a] += weight * fb[a];
                         acc.torque[a] += weight * t[a];
+                    }
+                    if free {
+                        for a in 0..3 {
+                            self.stage_torque[b][a] += t[a];
+                        }
                     }
                 }
             }
@@ -583,21 +598,61 @@ impl ImmersedBoundaries {
         out: &mut Vec<([f64; 3], [f64; 3])>,
     ) {
         out.clear();
-        out.extend(self.interior.iter().map(|faces| {
-            let (mut p, mut l) = ([0.0; 3], [0.0; 3]);
-            for (c, list) in faces.iter().enumerate() {
-                let data = velocity[c].data();
-                for &(o, w, r) in list {
-                    let mut m = [0.0; 3];
-                    m[c] = w * data[o];
-                    p[c] += m[c];
-                    l[0] += r[1] * m[2] - r[2] * m[1];
-                    l[1] += r[2] * m[0] - r[0] * m[2];
-                    l[2] += r[0] * m[1] - r[1] * m[0];
+        out.extend(
+            self.interior
+                .iter()
+                .map(|faces| momentum_inside(faces, velocity)),
+        );
+    }
+
+    fn has_free_bodies(&self) -> bool {
+        self.bodies
+            .iter()
+            .any(|b| matches!(b.motion, Motion::Free { .. }))
+    }
+
+    /// Free bodies, after a stage of length `stage_dt` (its projected velocity
+    /// `velocity`): I (ω^k − ω^(k−1)) = T_IBM 2α_kΔt + ρ_f (L^k − L^(k−1)), with T_IBM the
+    /// forcing's reaction torque over the stage and L the fluid's angular momentum inside
+    /// the body (Breugem 2012, eq. 14 for the rotation; ρ_f `density`). The next stage
+    /// forces the new spin.
+    pub(crate) fn advance_free_bodies(
+        &mut self,
+        velocity: &[Field; 3],
+        stage_dt: f64,
+        density: f64,
+    ) {
+        if !self.has_free_bodies() {
+            return;
+        }
+        let thickness = self.layout.as_ref().map_or(1.0, |(grid, _)| grid.h);
+        let mut before = self
+            .stage_angular_momentum
+            .take()
+            .expect("measured at the start of the step");
+        for (b, body) in self.bodies.iter_mut().enumerate() {
+            if let Motion::Free {
+                density: body_density,
+            } = body.motion
+            {
+                let (_, now) = momentum_inside(&self.interior[b], velocity);
+                let inertia = body.moment_of_inertia(body_density, thickness);
+                eprintln!(
+                    "stage: T dt {:?} dL {:?} I {inertia} w {:?}",
+                    self.stage_torque[b].map(|t| t * stage_dt),
+                    [0, 1, 2].map(|a| density * (now[a] - before[b][a])),
+                    body.angular_velocity
+                );
+                for a in 0..3 {
+                    body.angular_velocity[a] += (self.stage_torque[b][a] * stage_dt
+                        + density * (now[a] - before[b][a]))
+                        / inertia;
                 }
+                before[b] = now;
             }
-            (p, l)
-        }));
+        }
+        self.stage_torque.fill([0.0; 3]);
+        self.stage_angular_momentum = Some(before);
     }
 
     /// Fluid momentum and angular momentum per unit density inside each body, ∫ u dV and
@@ -613,11 +668,20 @@ impl ImmersedBoundaries {
             self.measure_internal_momentum(velocity, &mut now);
             self.internal_momentum = Some(now);
         }
+        if self.stage_angular_momentum.is_none() && self.has_free_bodies() {
+            self.stage_angular_momentum = Some(
+                self.interior
+                    .iter()
+                    .map(|faces| momentum_inside(faces, velocity).1)
+                    .collect(),
+            );
+        }
     }
 
     /// The velocity was replaced (initial condition, checkpoint): remeasure next step.
     pub(crate) fn forget_internal_momentum(&mut self) {
         self.internal_momentum = None;
+        self.stage_angular_momentum = None;
     }
 
     /// Close a step of length `dt`: add the rate of change of the fluid momentum inside
@@ -652,6 +716,48 @@ impl ImmersedBoundaries {
         std::mem::swap(&mut self.loads, &mut self.accumulating);
         self.accumulating.fill(BodyLoads::default());
     }
+}
+
+/// Fluid momentum and angular momentum per unit density over a body's interior faces
+/// (offset, volume-fraction weight, position relative to the centre) per component.
+fn momentum_inside(
+    faces: &[Vec<(usize, f64, [f64; 3])>; 3],
+    velocity: &[Field; 3],
+) -> ([f64; 3], [f64; 3]) {
+    let (mut p, mut l) = ([0.0; 3], [0.0; 3]);
+    for (c, list) in faces.iter().enumerate() {
+        let data = velocity[c].data();
+        for &(o, w, r) in list {
+            let mut m = [0.0; 3];
+            m[c] = w * data[o];
+            p[c] += m[c];
+            l[0] += r[1] * m[2] - r[2] * m[1];
+            l[1] += r[2] * m[0] - r[0] * m[2];
+            l[2] += r[0] * m[1] - r[1] * m[0];
+        }
+    }
+    (p, l)
+}
+
+/// A free body's density, and its centre held (free translation is not implemented yet).
+fn check_motion(b: usize, body: &Body) -> Result<()> {
+    if let Motion::Free { density } = body.motion {
+        if !(density.is_finite() && density > 0.0) {
+            return Err(invalid(
+                "body density",
+                format!("{density} (body {b})"),
+                "a finite ρ_p > 0 kg/m³ for a free body",
+            ));
+        }
+        if body.translates() {
+            return Err(invalid(
+                "body velocity",
+                format!("{:?} (free body {b})", body.velocity),
+                "[0, 0, 0]: a free body holds its centre (free rotation only; free translation is not implemented yet)",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Finite kinematics and a centre inside the domain, for body `b`.
