@@ -5,8 +5,8 @@
 use super::{Case, Criterion, Result, Row, Tier};
 use closures::reference::{self as data, value, values, File};
 use ibm::arrays::{
-    periodic_array, periodic_array_with, rotating_sphere, rotating_sphere_with, Lattice,
-    PeriodicArrayReport, ViscousStepping,
+    free_sphere_in_couette, periodic_array, periodic_array_with, rotating_sphere,
+    rotating_sphere_with, Lattice, PeriodicArrayReport, ViscousStepping,
 };
 
 pub fn cases() -> Vec<Case> {
@@ -22,6 +22,12 @@ pub fn cases() -> Vec<Case> {
             tier: Tier::Quick,
             description: "sphere rotating at Re_ω = 0.1 in a periodic box of 6 D: torque against 8πμa³Ω at D/h 8",
             run: rotating_quick,
+        },
+        Case {
+            name: "free-rotation-couette",
+            tier: Tier::Quick,
+            description: "sphere free to rotate (centre held) in Stokes Couette flow, D/h 8, density ratio 1 and 2, Crank–Nicolson at νΔt/h² = 2: ω against −G/2",
+            run: free_rotation_couette,
         },
         Case {
             name: "crank-nicolson-bodies",
@@ -288,6 +294,30 @@ fn crank_nicolson_bodies() -> Result<Vec<Row>> {
                 array.steps
             ))
             .cells(cells(&r))
+            .wall_s(r.wall_s),
+        );
+    }
+    Ok(rows)
+}
+
+/// A sphere free to rotate in Couette flow takes up half the vorticity.
+fn free_rotation_couette() -> Result<Vec<Row>> {
+    let key = |k: &str| format!("free_rotation.{k}");
+    let d = value(File::AnalyticFlows, &key("d_over_dx"))?;
+    let tolerance = value(File::AnalyticFlows, &key("tolerance"))?;
+    let stepping = ViscousStepping::CrankNicolson { fourier: 2.0 };
+    let mut rows = Vec::new();
+    for ratio in values(File::AnalyticFlows, &key("density_ratios"))? {
+        let r = free_sphere_in_couette(d, ratio, stepping)?;
+        rows.push(
+            Row::new(
+                format!("ω_z / (−G/2), free sphere, density ratio {ratio}"),
+                r.omega_ratio,
+                Criterion::relative(1.0, tolerance),
+                "Stokes torque 8πμa³(ω_f/2 − Ω) = 0 (Jeffery 1922)",
+            )
+            .resolution(format!("D/h {d}, walls 6 D apart, {} steps", r.steps))
+            .cells(((r.box_diameters * d) as usize).pow(3))
             .wall_s(r.wall_s),
         );
     }

@@ -1,4 +1,5 @@
-//! Periodic fixed arrays (SC, BCC, FCC, 2-D square, random) and the rotating sphere.
+//! Periodic fixed arrays (SC, BCC, FCC, 2-D square, random), the rotating sphere and a
+//! sphere free to rotate in Couette flow.
 //! Flow along x is held at the superficial velocity U_s (mean of u over all cells, fluid
 //! and particle) by the mean-pressure-gradient controller. Zick & Homsy's K is the total
 //! force per sphere over 6πμaU_s; at steady state the total force balances the driving
@@ -1002,6 +1003,118 @@ pub fn rotating_sphere_with(
         viscous_stepping: stepping,
         dt: last.dt,
         fourier: last.fourier,
+        steps: fluid.steps(),
+        wall_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// A sphere free to rotate (centre held) midway between the walls of a Couette flow.
+#[derive(Clone, Debug, Serialize)]
+pub struct FreeRotationReport {
+    pub d_over_dx: f64,
+    /// Wall gap and periodic period in diameters.
+    pub box_diameters: f64,
+    /// Body density over fluid density.
+    pub density_ratio: f64,
+    /// Shear rate G = du/dy (1/s) and the sphere's final angular velocity (rad/s).
+    pub shear_rate: f64,
+    pub angular_velocity: [f64; 3],
+    /// ω_z / (−G/2): 1 for a torque-free sphere in Stokes flow.
+    pub omega_ratio: f64,
+    pub viscous_stepping: ViscousStepping,
+    pub steps: u64,
+    pub wall_s: f64,
+}
+
+/// A sphere of diameter 1 and density ratio `density_ratio`, free to rotate about its
+/// held centre, in Stokes Couette flow u = G (y − y_c) between walls 6 D apart (periodic
+/// in x and z, period 6 D), from rest in the linear profile until ω_z changes by less
+/// than 1e-6 relative over 20 steps. A torque-free sphere in a linear Stokes shear spins
+/// at half the vorticity, ω_z = −G/2 (Jeffery 1922); walls and images 3 D away change that
+/// by O((a/H)³) ≈ 0.1 %.
+pub fn free_sphere_in_couette(
+    d_over_dx: f64,
+    density_ratio: f64,
+    stepping: ViscousStepping,
+) -> Result<FreeRotationReport> {
+    use crate::body::Motion;
+    use crate::{Side, VelocityBc};
+    let start = Instant::now();
+    check_d_over_dx(d_over_dx)?;
+    stepping.check()?;
+    let box_diameters = 6.0;
+    let n = (box_diameters * d_over_dx).round() as usize;
+    let h = 1.0 / d_over_dx;
+    let (height, wall_speed, nu) = (n as f64 * h, 0.05, 1.0);
+    let shear_rate = 2.0 * wall_speed / height;
+    let grid = Grid::new([n; 3], h)?;
+    let bcs = BoundaryConditions::periodic()
+        .with(
+            Axis::Y,
+            Side::Low,
+            VelocityBc::Wall {
+                velocity: [-wall_speed, 0.0, 0.0],
+            },
+        )
+        .with(
+            Axis::Y,
+            Side::High,
+            VelocityBc::Wall {
+                velocity: [wall_speed, 0.0, 0.0],
+            },
+        );
+    let (diffusion, time_step) = stepping.scheme(0.5, nu, h);
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: nu,
+        advection: false,
+        diffusion,
+        time_step,
+        ..Default::default()
+    };
+    let mut fluid = Fluid::new(grid.clone(), bcs, params)?;
+    // Off the grid's symmetry planes in x and z; midway between the walls in y.
+    let centre = [
+        0.5 * height + 0.137 * h,
+        0.5 * height,
+        0.5 * height + 0.053 * h,
+    ];
+    let sphere = Body::fixed(Shape::Sphere { radius: 0.5 }, centre).with_motion(Motion::Free {
+        density: density_ratio,
+    });
+    fluid.set_immersed(ImmersedBoundaries::new(
+        &grid,
+        vec![sphere],
+        ForcingParams::default(),
+    )?)?;
+    fluid.set_velocity(|a, x| {
+        if a == Axis::X {
+            shear_rate * (x[1] - centre[1])
+        } else {
+            0.0
+        }
+    });
+    let spin = |f: &Fluid| f.immersed().expect("set above").bodies()[0].angular_velocity;
+    let mut previous = f64::INFINITY;
+    while fluid.steps() < MAX_STEPS {
+        for _ in 0..20 {
+            fluid.step()?;
+        }
+        let w = spin(&fluid)[2];
+        if (w - previous).abs() < 1e-6 * w.abs() {
+            break;
+        }
+        previous = w;
+    }
+    let angular_velocity = spin(&fluid);
+    Ok(FreeRotationReport {
+        d_over_dx,
+        box_diameters,
+        density_ratio,
+        shear_rate,
+        angular_velocity,
+        omega_ratio: angular_velocity[2] / (-0.5 * shear_rate),
+        viscous_stepping: stepping,
         steps: fluid.steps(),
         wall_s: start.elapsed().as_secs_f64(),
     })
