@@ -12,6 +12,14 @@ fn scratch(name: &str) -> PathBuf {
 
 /// A sphere in a small open stream (inflow, convective outflow, free-slip sides).
 fn scene_text(max_steps: u64, directory: &Path, vtk_every: u64) -> String {
+    scene_with_body(max_steps, directory, vtk_every, "")
+}
+
+/// A sphere free to rotate about its held centre (`motion = "free"`).
+const FREE_BODY: &str = "motion = \"free\"\ndensity = 1.0\nfixed_position = true\n";
+
+/// [`scene_text`] with extra keys for the body.
+fn scene_with_body(max_steps: u64, directory: &Path, vtk_every: u64, body: &str) -> String {
     format!(
         r#"
 [domain]
@@ -29,7 +37,7 @@ viscosity = 0.02
 shape = "sphere"
 radius = 0.75
 centre = [2.6, 2.0, 2.05]
-[stop]
+{body}[stop]
 max_steps = {max_steps}
 [output]
 directory = "{}"
@@ -41,39 +49,82 @@ loads_every = 1
 }
 
 /// 20 steps in one go equal 10 steps, a checkpoint, and 10 more from it — bit for bit,
-/// fields and loads; the loads time series is continued, not restarted.
+/// fields and loads; the loads time series is continued, not restarted. Also with the
+/// sphere free to rotate, whose spin the checkpoint carries.
 #[test]
 fn restart_from_a_checkpoint_reproduces_a_continuous_run() {
-    let base = scratch("restart");
-    let (a, b) = (base.join("continuous"), base.join("split"));
-    let continuous = Scene::parse(&scene_text(20, &a, 0), &base)
-        .unwrap()
-        .run(None, |_, _| {})
-        .unwrap();
-    let first = Scene::parse(&scene_text(10, &b, 0), &base)
-        .unwrap()
-        .run(None, |_, _| {})
-        .unwrap();
-    assert_eq!(first.steps, 10);
-    let second = Scene::parse(&scene_text(20, &b, 0), &base)
-        .unwrap()
-        .run(Some(&first.checkpoint), |_, _| {})
-        .unwrap();
-    assert_eq!(second.steps, 20);
-    assert_eq!(second.time.to_bits(), continuous.time.to_bits());
-    assert_eq!(second.loads, continuous.loads);
-    let fields = |p: &Path| std::fs::read(p).unwrap();
-    assert!(
-        fields(&second.checkpoint) == fields(&continuous.checkpoint),
-        "checkpoints differ"
-    );
-    let rows = |d: &Path| std::fs::read_to_string(d.join("loads.csv")).unwrap();
-    assert_eq!(
-        rows(&a),
-        rows(&b),
-        "the split run's loads.csv continues the series"
-    );
-    assert_eq!(rows(&a).lines().count(), 21);
+    for (name, body) in [("restart", ""), ("restart-free", FREE_BODY)] {
+        let base = scratch(name);
+        let (a, b) = (base.join("continuous"), base.join("split"));
+        let text = |steps, dir: &Path| scene_with_body(steps, dir, 0, body);
+        let continuous = Scene::parse(&text(20, &a), &base)
+            .unwrap()
+            .run(None, |_, _| {})
+            .unwrap();
+        let first = Scene::parse(&text(10, &b), &base)
+            .unwrap()
+            .run(None, |_, _| {})
+            .unwrap();
+        assert_eq!(first.steps, 10);
+        let second = Scene::parse(&text(20, &b), &base)
+            .unwrap()
+            .run(Some(&first.checkpoint), |_, _| {})
+            .unwrap();
+        assert_eq!(second.steps, 20);
+        assert_eq!(second.time.to_bits(), continuous.time.to_bits());
+        assert_eq!(second.loads, continuous.loads, "{name}");
+        let fields = |p: &Path| std::fs::read(p).unwrap();
+        assert!(
+            fields(&second.checkpoint) == fields(&continuous.checkpoint),
+            "{name}: checkpoints differ"
+        );
+        let rows = |d: &Path| std::fs::read_to_string(d.join("loads.csv")).unwrap();
+        assert_eq!(
+            rows(&a),
+            rows(&b),
+            "the split run's loads.csv continues the series"
+        );
+        assert_eq!(rows(&a).lines().count(), 21);
+        if !body.is_empty() {
+            let header =
+                String::from_utf8_lossy(&fields(&continuous.checkpoint)[..400]).to_string();
+            assert!(
+                header.contains(" spin0="),
+                "the free spin is checkpointed: {header}"
+            );
+        }
+    }
+}
+
+/// Free-body keys: `density` and `fixed_position` only with `motion = "free"`, which needs
+/// both (free translation is refused for now).
+#[test]
+fn free_body_keys_are_checked() {
+    let base = scratch("free-keys");
+    for (body, key) in [
+        ("density = 1.0\n", "bodies.density"),
+        ("fixed_position = true\n", "bodies.fixed_position"),
+        (
+            "motion = \"free\"\nfixed_position = true\n",
+            "bodies.density",
+        ),
+        (
+            "motion = \"free\"\ndensity = 1.0\n",
+            "bodies.fixed_position",
+        ),
+        (
+            "motion = \"free\"\ndensity = -1.0\nfixed_position = true\n",
+            "density",
+        ),
+        ("motion = \"drifting\"\n", "drifting"),
+    ] {
+        let e = Scene::parse(&scene_with_body(1, &base, 0, body), &base)
+            .and_then(|s| s.build().map(|_| ()))
+            .err()
+            .unwrap_or_else(|| panic!("{body} accepted"))
+            .to_string();
+        assert!(e.contains(key), "{body}: {e}");
+    }
 }
 
 /// VTK snapshots are written at the requested cadence with the declared sizes.

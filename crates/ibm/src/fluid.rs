@@ -308,7 +308,7 @@ pub struct Fluid {
     pub(crate) time: f64,
     pub(crate) steps: u64,
     timings: Timings,
-    immersed: Option<ImmersedBoundaries>,
+    pub(crate) immersed: Option<ImmersedBoundaries>,
 }
 
 impl Fluid {

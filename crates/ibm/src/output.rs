@@ -3,9 +3,11 @@
 //!
 //! Checkpoint format (version 1): one header line of `key=value` pairs, then the raw
 //! little-endian f64 values of u, v, w and p including ghost layers, in storage order.
-//! The header carries the grid, time, step count and mean-flow controller state, which
-//! is everything a step depends on: the RK3 scheme's first stage has ζ = 0, so no
-//! right-hand side of the previous step is needed, and Δt follows from the velocity.
+//! The header carries the grid, time, step count and mean-flow controller state, and the
+//! angular velocity of every free body (`spin{b}=ωx,ωy,ωz`, body index b), which is
+//! everything a step depends on: the RK3 scheme's first stage has ζ = 0, so no
+//! right-hand side of the previous step is needed, Δt follows from the velocity, and
+//! prescribed bodies' kinematics come from the flow the checkpoint is loaded into.
 
 use crate::error::{io, Error, Result};
 use crate::field::Field;
@@ -22,7 +24,7 @@ impl Fluid {
         let file = std::fs::File::create(path).map_err(|e| io(path, e))?;
         let mut w = BufWriter::new(file);
         let g = &self.grid;
-        writeln!(
+        write!(
             w,
             "ibmdem-checkpoint version={CHECKPOINT_VERSION} n={},{},{} ghost={} h={:e} time={:e} steps={} driving_force={:e} bulk_before_correction={:e} driving_force_step_mean={:e}",
             g.n[0], g.n[1], g.n[2], g.ghost, g.h, self.time, self.steps,
@@ -30,6 +32,11 @@ impl Fluid {
             self.mean_flow.step_mean_driving_force
         )
         .map_err(|e| io(path, e))?;
+        for (b, w_b) in self.free_spins() {
+            write!(w, " spin{b}={:e},{:e},{:e}", w_b[0], w_b[1], w_b[2])
+                .map_err(|e| io(path, e))?;
+        }
+        writeln!(w).map_err(|e| io(path, e))?;
         for field in self.velocity.iter().chain(std::iter::once(&self.pressure)) {
             for v in field.data() {
                 w.write_all(&v.to_le_bytes()).map_err(|e| io(path, e))?;
@@ -50,8 +57,30 @@ impl Fluid {
         self.mean_flow.driving_force = c.driving_force;
         self.mean_flow.bulk_before_correction = c.bulk_before_correction;
         self.mean_flow.step_mean_driving_force = c.step_mean_driving_force;
+        for (b, _) in self.free_spins() {
+            let spin = c.spins.get(&b).copied().ok_or_else(|| Error::Checkpoint {
+                path: path.display().to_string(),
+                reason: format!("body {b} is free but the header has no `spin{b}`"),
+            })?;
+            self.immersed
+                .as_mut()
+                .expect("free bodies are immersed")
+                .set_free_spin(b, spin);
+        }
         self.velocity_replaced();
         Ok(())
+    }
+
+    /// (body index, angular velocity) of every free body.
+    fn free_spins(&self) -> Vec<(usize, [f64; 3])> {
+        self.immersed.as_ref().map_or(Vec::new(), |ib| {
+            ib.bodies()
+                .iter()
+                .enumerate()
+                .filter(|(_, b)| matches!(b.motion, crate::body::Motion::Free { .. }))
+                .map(|(i, b)| (i, b.angular_velocity))
+                .collect()
+        })
     }
 }
 
@@ -69,6 +98,8 @@ struct Checkpoint {
     driving_force: f64,
     bulk_before_correction: f64,
     step_mean_driving_force: f64,
+    /// Free bodies' angular velocities by body index.
+    spins: std::collections::HashMap<usize, [f64; 3]>,
     /// u, v, w, p with ghosts.
     fields: [Field; 4],
 }
@@ -131,6 +162,23 @@ fn read_checkpoint(path: &Path, grid: &Grid) -> Result<Checkpoint> {
         true => number("driving_force_step_mean")?,
         false => driving_force,
     };
+    let mut spins = std::collections::HashMap::new();
+    for (key, value) in &pairs {
+        if let Some(b) = key.strip_prefix("spin") {
+            let b: usize = b
+                .parse()
+                .map_err(|_| bad(format!("`{key}` is not spin<body index>")))?;
+            let v: Vec<f64> = value
+                .split(',')
+                .map(str::parse)
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|_| bad(format!("`{key}` is not three numbers")))?;
+            let spin: [f64; 3] = v
+                .try_into()
+                .map_err(|_| bad(format!("`{key}` is not three numbers")))?;
+            spins.insert(b, spin);
+        }
+    }
     let mut fields = [0, 1, 2, 3].map(|_| Field::zeros(grid));
     let mut bytes = [0u8; 8];
     for field in fields.iter_mut() {
@@ -146,6 +194,7 @@ fn read_checkpoint(path: &Path, grid: &Grid) -> Result<Checkpoint> {
         driving_force,
         bulk_before_correction,
         step_mean_driving_force,
+        spins,
         fields,
     })
 }

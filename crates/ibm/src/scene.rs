@@ -42,6 +42,9 @@
 //! centre = [4.0, 3.0, 3.0]
 //! angular_velocity = [0.0, 0.0, 0.0]    # optional: rotation about the centre (rad/s)
 //! # velocity = [0.5, 0.0, 0.0]          # optional: translation at constant velocity (m/s)
+//! # motion = "free"                     # driven by the fluid (default "prescribed"),
+//! # density = 1000.0                    #   with its density (kg/m³) and, for now,
+//! # fixed_position = true               #   its centre held (free rotation only)
 //!
 //! # bodies_file = "positions.csv"       # x,y,z,radius rows (header line), spheres
 //!
@@ -57,7 +60,7 @@
 //! ```
 
 use crate::bc::{BoundaryConditions, InflowProfile, VelocityBc};
-use crate::body::{Body, Shape};
+use crate::body::{Body, Motion, Shape};
 use crate::error::{invalid, io, Error, Result};
 use crate::fluid::{Diffusion, Fluid, FluidParams, TimeStepControl};
 use crate::forcing::MeanFlowControl;
@@ -237,6 +240,42 @@ impl Default for ForcingSpec {
     }
 }
 
+impl BodySpec {
+    /// `motion`, `density` and `fixed_position` of body `i` as a [`Motion`], refusing
+    /// keys that would be ignored.
+    fn motion(&self, i: usize) -> Result<Motion> {
+        let value = |v: String| format!("{v} (body {i})");
+        match (self.motion.unwrap_or(MotionSpec::Prescribed), self.density) {
+            (MotionSpec::Prescribed, None) => match self.fixed_position {
+                Some(f) => Err(invalid(
+                    "bodies.fixed_position",
+                    value(f.to_string()),
+                    "only with motion = \"free\" (a prescribed body moves as given)",
+                )),
+                None => Ok(Motion::Prescribed),
+            },
+            (MotionSpec::Prescribed, Some(density)) => Err(invalid(
+                "bodies.density",
+                value(density.to_string()),
+                "only with motion = \"free\" (a prescribed body's density plays no part)",
+            )),
+            (MotionSpec::Free, None) => Err(invalid(
+                "bodies.density",
+                value("missing".into()),
+                "the density of a free body, kg/m³ (motion = \"free\")",
+            )),
+            (MotionSpec::Free, Some(density)) => match self.fixed_position {
+                Some(true) => Ok(Motion::Free { density }),
+                other => Err(invalid(
+                    "bodies.fixed_position",
+                    value(format!("{other:?}")),
+                    "true: a free body holds its centre for now (free rotation only; free translation is not implemented yet)",
+                )),
+            },
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "lowercase")]
 pub enum ShapeSpec {
@@ -254,6 +293,18 @@ pub struct BodySpec {
     pub angular_velocity: Option<[f64; 3]>,
     /// Translation at constant velocity (m/s), with or without rotation.
     pub velocity: Option<[f64; 3]>,
+    /// `prescribed` (default) or `free` (driven by the fluid: needs `density`, kg/m³, and
+    /// for now `fixed_position = true`, the centre held).
+    pub motion: Option<MotionSpec>,
+    pub density: Option<f64>,
+    pub fixed_position: Option<bool>,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum MotionSpec {
+    Prescribed,
+    Free,
 }
 
 #[derive(Clone, Debug, Deserialize)]
@@ -501,7 +552,7 @@ impl Scene {
 
     fn bodies(&self) -> Result<Vec<Body>> {
         let mut bodies = Vec::with_capacity(self.bodies.len());
-        for b in &self.bodies {
+        for (i, b) in self.bodies.iter().enumerate() {
             let shape = match b.shape {
                 ShapeSpec::Sphere => Shape::Sphere { radius: b.radius },
                 ShapeSpec::Cylinder => Shape::Cylinder { radius: b.radius },
@@ -509,7 +560,8 @@ impl Scene {
             bodies.push(
                 Body::fixed(shape, b.centre)
                     .with_velocity(b.velocity.unwrap_or_default())
-                    .with_angular_velocity(b.angular_velocity.unwrap_or_default()),
+                    .with_angular_velocity(b.angular_velocity.unwrap_or_default())
+                    .with_motion(b.motion(i)?),
             );
         }
         if let Some(path) = &self.bodies_file {

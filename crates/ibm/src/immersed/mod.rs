@@ -605,6 +605,11 @@ impl ImmersedBoundaries {
         );
     }
 
+    /// Restore a free body's spin (from a checkpoint).
+    pub(crate) fn set_free_spin(&mut self, b: usize, spin: [f64; 3]) {
+        self.bodies[b].angular_velocity = spin;
+    }
+
     fn has_free_bodies(&self) -> bool {
         self.bodies
             .iter()
