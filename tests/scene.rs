@@ -218,7 +218,6 @@ cfl = {cfl}
 max_dt = {max_dt}
 [forcing]
 corrections = {corrections}
-corrections_crank_nicolson = {corrections_cn}
 retraction = {retraction}
 [[bodies]]
 shape = "sphere"
@@ -251,9 +250,8 @@ max_steps = {max_steps}
         ("end_time", "1.0", "end_time"),
         ("cx", "24", "cells|centre"),
     ];
-    const INTEGERS: [(&str, &str, &str); 3] = [
+    const INTEGERS: [(&str, &str, &str); 2] = [
         ("corrections", "2", "corrections"),
-        ("corrections_cn", "4", "corrections_crank_nicolson"),
         ("max_steps", "10", "max_steps"),
     ];
 
@@ -359,6 +357,45 @@ max_steps = {max_steps}
             if let Err(e) = dem::packing::parse_csv(&text, "fuzz.csv") {
                 prop_assert!(e.to_string().contains("fuzz.csv line"), "{e}");
             }
+        }
+    }
+}
+
+/// Each diffusion scheme has its own forcing passes; the other scheme's key is refused
+/// rather than ignored.
+#[test]
+fn forcing_passes_follow_the_diffusion_scheme() {
+    let base = scratch("passes");
+    let good = scene_text(1, &base, 0);
+    let with = |diffusion: &str, forcing: &str| {
+        good.replace(
+            "viscosity = 0.02\n",
+            &format!("viscosity = 0.02\ndiffusion = \"{diffusion}\"\n[forcing]\n{forcing}\n"),
+        )
+    };
+    for (text, ok, key) in [
+        (
+            with("crank-nicolson", "corrections_crank_nicolson = 6"),
+            true,
+            "",
+        ),
+        (with("explicit", "corrections = 3"), true, ""),
+        (
+            with("crank-nicolson", "corrections = 2"),
+            false,
+            "forcing.corrections",
+        ),
+        (
+            with("explicit", "corrections_crank_nicolson = 4"),
+            false,
+            "forcing.corrections_crank_nicolson",
+        ),
+    ] {
+        let r = Scene::parse(&text, &base).and_then(|s| s.build().map(|_| ()));
+        match (ok, r) {
+            (true, Ok(())) => {}
+            (false, Err(e)) => assert!(e.to_string().contains(key), "{e}"),
+            (_, r) => panic!("{text}: {r:?}"),
         }
     }
 }

@@ -309,6 +309,14 @@ fn free_rotation_couette() -> Result<Vec<Row>> {
     let mut rows = Vec::new();
     for ratio in values(File::AnalyticFlows, &key("density_ratios"))? {
         let r = free_sphere_in_couette(d, ratio, stepping)?;
+        if !r.converged {
+            rows.push(Row::new(
+                format!("ω_z settled before the step limit, density ratio {ratio} (1 = yes)"),
+                0.0,
+                Criterion::at_least(1.0),
+                "ω_z changes by < 1e-6 relative over 20 steps",
+            ));
+        }
         rows.push(
             Row::new(
                 format!("ω_z / (−G/2), free sphere, density ratio {ratio}"),

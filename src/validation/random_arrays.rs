@@ -485,9 +485,16 @@ impl Design {
     fn read(section: &str) -> Result<Self> {
         let key = |k: &str| format!("{section}.{k}");
         let grids = values(File::RandomArrays, &key("d_over_dx"))?;
+        let seeds = values(File::RandomArrays, &key("seeds"))?;
+        if seeds.len() < 2 {
+            return Err(super::Error::Reference(format!(
+                "{}: {section}.seeds needs at least two packings (for the standard error)",
+                File::RandomArrays.name()
+            )));
+        }
         Ok(Design {
             particles: value(File::RandomArrays, &key("particles"))? as usize,
-            seeds: values(File::RandomArrays, &key("seeds"))?,
+            seeds,
             min_gap: value(File::RandomArrays, &key("min_gap"))?,
             grids: grids.as_slice().try_into().map_err(|_| {
                 super::Error::Reference(format!(

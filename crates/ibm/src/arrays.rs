@@ -222,14 +222,17 @@ pub struct PeriodicArrayReport {
     /// Relative change of K over the last 100 steps (the steady-state residual).
     pub residual: f64,
     /// Whether K settled (residual below 1e-5, 1e-7 in Stokes flow, at two checks in a
-    /// row). A flow that has not
-    /// settled after 100 d/U_s is unsteady: every load above is then its time mean over
-    /// the second half of the run, `averaging_window`.
+    /// row). A flow at Re > 0 that has not settled after 100 d/U_s is unsteady: the loads,
+    /// K and the pressure gradient are then time means over the second half of the run,
+    /// `averaging_window` (the velocity means, slips, divergence and residual stay the last
+    /// step's). `false` without a window: the run reached the step limit before it settled
+    /// or could average (Stokes flow, or Re > 0 before 100 d/U_s), and reports its last step.
     pub steady: bool,
     /// 95 % half-width of the time-mean K from batch means over the averaging window
     /// (eight equal batches; 0 when steady).
     pub k_total_ci95: f64,
-    /// Start and end of the averaging window, in d/U_s from the start (`null` when steady).
+    /// Start and end of the averaging window, in d/U_s from the start (`null` when the
+    /// loads are the last step's).
     pub averaging_window: Option<[f64; 2]>,
     /// Simulated time, in d/U_s.
     pub time: f64,
@@ -1021,6 +1024,8 @@ pub struct FreeRotationReport {
     pub angular_velocity: [f64; 3],
     /// ω_z / (−G/2): 1 for a torque-free sphere in Stokes flow.
     pub omega_ratio: f64,
+    /// Whether ω_z settled before the step limit.
+    pub converged: bool,
     pub viscous_stepping: ViscousStepping,
     pub steps: u64,
     pub wall_s: f64,
@@ -1096,14 +1101,13 @@ pub fn free_sphere_in_couette(
     });
     let spin = |f: &Fluid| f.immersed().expect("set above").bodies()[0].angular_velocity;
     let mut previous = f64::INFINITY;
-    while fluid.steps() < MAX_STEPS {
+    let mut converged = false;
+    while !converged && fluid.steps() < MAX_STEPS {
         for _ in 0..20 {
             fluid.step()?;
         }
         let w = spin(&fluid)[2];
-        if (w - previous).abs() < 1e-6 * w.abs() {
-            break;
-        }
+        converged = (w - previous).abs() < 1e-6 * w.abs();
         previous = w;
     }
     let angular_velocity = spin(&fluid);
@@ -1114,6 +1118,7 @@ pub fn free_sphere_in_couette(
         shear_rate,
         angular_velocity,
         omega_ratio: angular_velocity[2] / (-0.5 * shear_rate),
+        converged,
         viscous_stepping: stepping,
         steps: fluid.steps(),
         wall_s: start.elapsed().as_secs_f64(),

@@ -32,8 +32,8 @@
 //!
 //! [forcing]
 //! kernel = "roma3"            # or "peskin4"
-//! corrections = 2
-//! corrections_crank_nicolson = 4   # with [fluid] diffusion = "crank-nicolson"
+//! corrections = 2            # explicit diffusion; with diffusion = "crank-nicolson"
+//! # corrections_crank_nicolson = 4   # instead (each of its two forcings per stage)
 //! retraction = 0.3            # r_d / h
 //!
 //! [[bodies]]
@@ -211,20 +211,15 @@ pub enum KernelSpec {
 pub struct ForcingSpec {
     #[serde(default)]
     pub kernel: KernelSpec,
-    #[serde(default = "default_corrections")]
-    pub corrections: usize,
-    #[serde(default = "default_corrections_crank_nicolson")]
-    pub corrections_crank_nicolson: usize,
+    /// Correction passes with explicit diffusion (default 2), and with Crank–Nicolson
+    /// (default 4, for each of its two forcings per stage); the one the diffusion scheme
+    /// does not use is refused.
+    pub corrections: Option<usize>,
+    pub corrections_crank_nicolson: Option<usize>,
     #[serde(default = "default_retraction")]
     pub retraction: f64,
 }
 
-fn default_corrections() -> usize {
-    ForcingParams::default().corrections
-}
-fn default_corrections_crank_nicolson() -> usize {
-    ForcingParams::default().corrections_crank_nicolson
-}
 fn default_retraction() -> f64 {
     ForcingParams::default().retraction
 }
@@ -233,8 +228,8 @@ impl Default for ForcingSpec {
     fn default() -> Self {
         ForcingSpec {
             kernel: KernelSpec::default(),
-            corrections: default_corrections(),
-            corrections_crank_nicolson: default_corrections_crank_nicolson(),
+            corrections: None,
+            corrections_crank_nicolson: None,
             retraction: default_retraction(),
         }
     }
@@ -481,13 +476,32 @@ impl Scene {
                 }
             }
         }
+        let f = &self.forcing;
+        match (self.fluid.diffusion, f.corrections, f.corrections_crank_nicolson) {
+            (DiffusionSpec::CrankNicolson, Some(c), _) => {
+                return Err(invalid(
+                    "forcing.corrections",
+                    c,
+                    "only with explicit diffusion: with Crank-Nicolson give forcing.corrections_crank_nicolson (the passes of each of its two forcings per stage)",
+                ))
+            }
+            (DiffusionSpec::Explicit, _, Some(c)) => {
+                return Err(invalid(
+                    "forcing.corrections_crank_nicolson",
+                    c,
+                    "only with diffusion = \"crank-nicolson\" (explicit diffusion uses forcing.corrections)",
+                ))
+            }
+            _ => {}
+        }
         for (key, passes) in [
-            ("forcing.corrections", self.forcing.corrections),
+            ("forcing.corrections", f.corrections),
             (
                 "forcing.corrections_crank_nicolson",
-                self.forcing.corrections_crank_nicolson,
+                f.corrections_crank_nicolson,
             ),
         ] {
+            let Some(passes) = passes else { continue };
             if passes > 10 {
                 return Err(invalid(
                     key,
@@ -579,8 +593,14 @@ impl Scene {
                 KernelSpec::Roma3 => Kernel::Roma3,
                 KernelSpec::Peskin4 => Kernel::Peskin4,
             },
-            corrections: self.forcing.corrections,
-            corrections_crank_nicolson: self.forcing.corrections_crank_nicolson,
+            corrections: self
+                .forcing
+                .corrections
+                .unwrap_or(ForcingParams::default().corrections),
+            corrections_crank_nicolson: self
+                .forcing
+                .corrections_crank_nicolson
+                .unwrap_or(ForcingParams::default().corrections_crank_nicolson),
             retraction: self.forcing.retraction,
         };
         let bodies = self.bodies()?;

@@ -118,8 +118,9 @@ pub struct ArrayRun {
     pub f_total: f64,
     pub marker_slip_max: f64,
     /// Whether the flow settled; an unsteady run's forces are time means over the second
-    /// half of the run, `f_drag_ci95` the 95 % half-width of its F. Runs written before
-    /// unsteady flows were averaged lack both; those that stopped at the step limit
+    /// half of the run, `f_drag_ci95` the 95 % half-width of its F (`null` for a run that
+    /// reached the step limit before it could average: its last step). Runs written
+    /// before unsteady flows were averaged lack both; those that stopped at the step limit
     /// ([`STEP_LIMIT`]) reported a last instantaneous force and are rerun.
     #[serde(default)]
     pub steady: Option<bool>,
@@ -152,6 +153,9 @@ pub struct ArrayPoint {
     pub species: Option<Vec<SpeciesPoint>>,
     /// Realisations whose flow did not settle: their F are time means (`ArrayRun::steady`).
     pub unsteady_runs: usize,
+    /// Realisations that reached the step limit before settling or averaging: their F is
+    /// the last step's.
+    pub unconverged_runs: usize,
 }
 
 /// One species of a bidisperse point: its drag-only F over the realisations and what the
@@ -350,7 +354,9 @@ pub fn run(params: &ArraysParams, mut progress: impl FnMut(Progress)) -> Result<
             f_total: r.k_total,
             marker_slip_max: r.marker_slip_max,
             steady: Some(r.steady),
-            f_drag_ci95: Some(r.k_total_ci95 * r.f_drag / r.k_total),
+            f_drag_ci95: r
+                .averaging_window
+                .map(|_| r.k_total_ci95 * r.f_drag / r.k_total),
             steps: r.steps,
             wall_s: r.wall_s,
         });
@@ -417,7 +423,14 @@ pub fn summarise(kind: ArrayKind, runs: &[ArrayRun]) -> Result<ArraysResults> {
             correlations,
             reference_k,
             species,
-            unsteady_runs: group.iter().filter(|r| r.steady == Some(false)).count(),
+            unsteady_runs: group
+                .iter()
+                .filter(|r| r.steady == Some(false) && r.f_drag_ci95.is_some())
+                .count(),
+            unconverged_runs: group
+                .iter()
+                .filter(|r| r.steady == Some(false) && r.f_drag_ci95.is_none())
+                .count(),
         });
     }
     let (fit, fit_note) = if kind == ArrayKind::Bidisperse {
@@ -700,6 +713,23 @@ fn report(r: &ArraysResults) -> String {
         s += &format!(
             "\nUnsteady flow (realisations that did not settle in 100 d/U_s; their forces are time means over the second half of the run, `runs.json` gives each one's 95 % interval): {}.\n",
             unsteady.join(", ")
+        );
+    }
+    let unconverged: Vec<String> = r
+        .points
+        .iter()
+        .filter(|p| p.unconverged_runs > 0)
+        .map(|p| {
+            format!(
+                "φ {} Re {} ({} of {})",
+                p.phi, p.re, p.unconverged_runs, p.realisations
+            )
+        })
+        .collect();
+    if !unconverged.is_empty() {
+        s += &format!(
+            "\nNot converged (realisations that reached the step limit before settling or averaging; their forces are the last step's): {}.\n",
+            unconverged.join(", ")
         );
     }
     if r.kind == ArrayKind::Bidisperse {

@@ -4,7 +4,8 @@
 //!
 //! [`ImmersedBoundaries`] applies multi-direct forcing to the predicted velocity inside
 //! each RK3 stage (before the projection; with Crank–Nicolson diffusion once before and
-//! once after the Helmholtz solve): one forcing pass plus `corrections` passes,
+//! once after the Helmholtz solve): one forcing pass plus `corrections` passes
+//! (`corrections_crank_nicolson` with Crank–Nicolson),
 //! each interpolating the current u*, setting F_l = (U_body − U_l)/(2αΔt) at every
 //! marker, spreading it and adding it to u*. The force the fluid exerts on a body is the
 //! reaction −ρ Σ_l F_l ΔV_l (summed over the passes), averaged over the step with the
@@ -35,9 +36,10 @@ pub struct ForcingParams {
     pub corrections: usize,
     /// The same with Crank–Nicolson diffusion, which forces twice per stage (the explicit
     /// predictor, then the Helmholtz solution) at a Δt ten times the explicit one, so the
-    /// first pass starts from a larger slip: with 2 passes the steady torque on a rotating
-    /// sphere and the drag of an SC array fall 2.5 % at νΔt/h² = 2, with 4 they stay
-    /// within 0.6 % of their explicit-diffusion values (the README's Crank–Nicolson study).
+    /// first pass starts from a larger slip: with 2 corrections the steady torque on a
+    /// rotating sphere and the drag of an SC array fall by up to 2.5 % at νΔt/h² = 2, with
+    /// 4 they stay within 0.5 % of their explicit-diffusion values at νΔt/h² = 0.5–2
+    /// (0.3 % at 1 and 2; the README's Crank–Nicolson study).
     pub corrections_crank_nicolson: usize,
     /// Marker retraction r_d / h (default 0.3).
     pub retraction: f64,
@@ -435,7 +437,9 @@ impl ImmersedBoundaries {
         }
         interior_faces(grid, periodic, &self.bodies[b], &mut self.interior[b]);
         self.anchors[b] = (centre, time);
+        // Its interior moved: the momenta inside are remeasured before they are differenced.
         self.internal_momentum = None;
+        self.stage_angular_momentum = None;
         Ok(())
     }
 
@@ -642,12 +646,6 @@ impl ImmersedBoundaries {
             {
                 let (_, now) = momentum_inside(&self.interior[b], velocity);
                 let inertia = body.moment_of_inertia(body_density, thickness);
-                eprintln!(
-                    "stage: T dt {:?} dL {:?} I {inertia} w {:?}",
-                    self.stage_torque[b].map(|t| t * stage_dt),
-                    [0, 1, 2].map(|a| density * (now[a] - before[b][a])),
-                    body.angular_velocity
-                );
                 for a in 0..3 {
                     body.angular_velocity[a] += (self.stage_torque[b][a] * stage_dt
                         + density * (now[a] - before[b][a]))
