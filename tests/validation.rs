@@ -58,6 +58,8 @@ quick_cases! {
     random_array_stokes_convergence => "random-array-stokes-convergence",
     bidisperse_stokes => "bidisperse-stokes",
     rotating_sphere => "rotating-sphere",
+    free_rotation_couette => "free-rotation-couette",
+    crank_nicolson_bodies => "crank-nicolson-bodies",
     cylinder_steady => "cylinder-steady",
     cylinder_shedding => "cylinder-shedding",
     sphere_convergence => "sphere-convergence",
