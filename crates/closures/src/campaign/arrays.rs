@@ -533,6 +533,32 @@ pub fn fit_random_arrays(runs: &[ArrayRun]) -> Result<FitResult> {
     fit(&TennetiForm, &data, Force::Total)
 }
 
+/// A report line naming the points with `count(p) > 0` realisations of a kind, or nothing.
+fn flagged_points(
+    points: &[ArrayPoint],
+    count: impl Fn(&ArrayPoint) -> usize,
+    what: &str,
+) -> String {
+    let flagged: Vec<String> = points
+        .iter()
+        .filter(|p| count(p) > 0)
+        .map(|p| {
+            format!(
+                "φ {} Re {} ({} of {})",
+                p.phi,
+                p.re,
+                count(p),
+                p.realisations
+            )
+        })
+        .collect();
+    if flagged.is_empty() {
+        String::new()
+    } else {
+        format!("\n{what}: {}.\n", flagged.join(", "))
+    }
+}
+
 fn write_outputs(out: &Path, results: &ArraysResults) -> Result<()> {
     write_json(&out.join("results.json"), results)?;
     let laws: Vec<&str> = if results.kind.is_random() {
@@ -698,40 +724,16 @@ fn report(r: &ArraysResults) -> String {
         }
         s += "\n";
     }
-    let unsteady: Vec<String> = r
-        .points
-        .iter()
-        .filter(|p| p.unsteady_runs > 0)
-        .map(|p| {
-            format!(
-                "φ {} Re {} ({} of {})",
-                p.phi, p.re, p.unsteady_runs, p.realisations
-            )
-        })
-        .collect();
-    if !unsteady.is_empty() {
-        s += &format!(
-            "\nUnsteady flow (realisations that did not settle in 100 d/U_s; their forces are time means over the second half of the run, `runs.json` gives each one's 95 % interval): {}.\n",
-            unsteady.join(", ")
-        );
-    }
-    let unconverged: Vec<String> = r
-        .points
-        .iter()
-        .filter(|p| p.unconverged_runs > 0)
-        .map(|p| {
-            format!(
-                "φ {} Re {} ({} of {})",
-                p.phi, p.re, p.unconverged_runs, p.realisations
-            )
-        })
-        .collect();
-    if !unconverged.is_empty() {
-        s += &format!(
-            "\nNot converged (realisations that reached the step limit before settling or averaging; their forces are the last step's): {}.\n",
-            unconverged.join(", ")
-        );
-    }
+    s += &flagged_points(
+        &r.points,
+        |p| p.unsteady_runs,
+        "Unsteady flow (realisations that did not settle in 100 d/U_s; their forces are time means over the second half of the run, `runs.json` gives each one's 95 % interval)",
+    );
+    s += &flagged_points(
+        &r.points,
+        |p| p.unconverged_runs,
+        "Not converged (realisations that reached the step limit before settling or averaging; their forces are the last step's)",
+    );
     if r.kind == ArrayKind::Bidisperse {
         s += "\n## Per species\n\nDrag-only Fᵢ = F_d,i/(3πμ dᵢ U_s) of each size, y = dᵢ/⟨d⟩ (Sauter mean), x its share of the solid volume; the laws' values with the resolved result's difference from them.\n\n| φ | Re | y | x | F_i | s.d. | ";
         s += &POLYDISPERSE_LAWS.map(|l| format!("{l} |")).join(" ");
