@@ -25,6 +25,8 @@ enum Command {
     Flow(commands::flows::FlowCommand),
     #[command(flatten)]
     Body(commands::bodies::BodyCommand),
+    #[command(flatten)]
+    Particle(commands::particles::ParticleCommand),
     /// Calibration campaigns: resolved runs compared with (and fitted to) correlations.
     Calibrate {
         #[command(subcommand)]
@@ -51,6 +53,7 @@ fn run(cli: Cli) -> CliResult {
     match cli.command {
         Command::Flow(command) => commands::flows::run(command),
         Command::Body(command) => commands::bodies::run(command),
+        Command::Particle(command) => commands::particles::run(command),
         Command::Calibrate { command } => commands::calibrate::run(command),
         Command::Closure { command } => commands::closure::run(command),
         Command::Dem { command } => commands::dem::run(command),

@@ -17,6 +17,8 @@ fn scene_text(max_steps: u64, directory: &Path, vtk_every: u64) -> String {
 
 /// A sphere free to rotate about its held centre (`motion = "free"`).
 const FREE_BODY: &str = "motion = \"free\"\ndensity = 1.0\nfixed_position = true\n";
+/// A free sphere, launched against the stream and carried by it.
+const FREE_MOVING_BODY: &str = "motion = \"free\"\ndensity = 1.5\nvelocity = [-0.2, 0.1, 0.0]\n";
 
 /// [`scene_text`] with extra keys for the body.
 fn scene_with_body(max_steps: u64, directory: &Path, vtk_every: u64, body: &str) -> String {
@@ -50,10 +52,15 @@ loads_every = 1
 
 /// 20 steps in one go equal 10 steps, a checkpoint, and 10 more from it — bit for bit,
 /// fields and loads; the loads time series is continued, not restarted. Also with the
-/// sphere free to rotate, whose spin the checkpoint carries.
+/// sphere free to rotate, whose spin the checkpoint carries, and with a free sphere
+/// moving through the box (its centre and velocity carried too).
 #[test]
 fn restart_from_a_checkpoint_reproduces_a_continuous_run() {
-    for (name, body) in [("restart", ""), ("restart-free", FREE_BODY)] {
+    for (name, body) in [
+        ("restart", ""),
+        ("restart-free", FREE_BODY),
+        ("restart-free-moving", FREE_MOVING_BODY),
+    ] {
         let base = scratch(name);
         let (a, b) = (base.join("continuous"), base.join("split"));
         let text = |steps, dir: &Path| scene_with_body(steps, dir, 0, body);
@@ -88,16 +95,19 @@ fn restart_from_a_checkpoint_reproduces_a_continuous_run() {
         if !body.is_empty() {
             let header =
                 String::from_utf8_lossy(&fields(&continuous.checkpoint)[..400]).to_string();
-            assert!(
-                header.contains(" spin0="),
-                "the free spin is checkpointed: {header}"
-            );
+            for key in [" spin0=", " centre0=", " velocity0="] {
+                assert!(
+                    header.contains(key),
+                    "the free body's {key} is checkpointed: {header}"
+                );
+            }
         }
     }
 }
 
-/// Free-body keys: `density` and `fixed_position` only with `motion = "free"`, which needs
-/// both (free translation is refused for now).
+/// Free-body keys: `density`, `fixed_position` and `fixed_rotation` only with
+/// `motion = "free"`, which needs a density; a held degree of freedom cannot be given a
+/// velocity.
 #[test]
 fn free_body_keys_are_checked() {
     let base = scratch("free-keys");
@@ -108,9 +118,14 @@ fn free_body_keys_are_checked() {
             "motion = \"free\"\nfixed_position = true\n",
             "bodies.density",
         ),
+        ("fixed_rotation = true\n", "bodies.fixed_rotation"),
         (
-            "motion = \"free\"\ndensity = 1.0\n",
-            "bodies.fixed_position",
+            "motion = \"free\"\ndensity = 1.0\nfixed_position = true\nvelocity = [1.0, 0.0, 0.0]\n",
+            "velocity",
+        ),
+        (
+            "motion = \"free\"\ndensity = 1.0\nfixed_rotation = true\nangular_velocity = [0.0, 0.0, 1.0]\n",
+            "angular_velocity",
         ),
         (
             "motion = \"free\"\ndensity = -1.0\nfixed_position = true\n",

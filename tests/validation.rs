@@ -66,6 +66,7 @@ quick_cases! {
     wall_normal_approach => "wall-normal-approach",
     wall_parallel_translation => "wall-parallel-translation",
     wall_lift_sign => "wall-lift-sign",
+    ten_cate_quick => "ten-cate-quick",
     hertz_impact => "hertz-impact",
     restitution => "restitution",
     oblique_impact => "oblique-impact",

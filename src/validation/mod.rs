@@ -17,6 +17,7 @@
 
 mod closures;
 mod dem;
+mod free_particles;
 mod immersed;
 mod isolated;
 mod navier_stokes;
@@ -245,6 +246,7 @@ pub fn cases() -> Vec<Case> {
     v.extend(random_arrays::cases());
     v.extend(isolated::cases());
     v.extend(near_wall::cases());
+    v.extend(free_particles::cases());
     v.extend(dem::cases());
     v.extend(closures::cases());
     v

@@ -26,10 +26,12 @@ pub enum File {
     ClosureCheckValues,
     /// `random_arrays.toml`: resolved random arrays against the dense laws.
     RandomArrays,
+    /// `free_particles.toml`: settling, bouncing and colliding particles.
+    FreeParticles,
 }
 
 impl File {
-    pub const ALL: [File; 8] = [
+    pub const ALL: [File; 9] = [
         File::AnalyticFlows,
         File::GhiaCavity,
         File::ZickHomsy,
@@ -38,6 +40,7 @@ impl File {
         File::DemContacts,
         File::ClosureCheckValues,
         File::RandomArrays,
+        File::FreeParticles,
     ];
 
     pub fn name(self) -> &'static str {
@@ -50,6 +53,7 @@ impl File {
             File::DemContacts => "dem_contacts.toml",
             File::ClosureCheckValues => "closure_check_values.toml",
             File::RandomArrays => "random_arrays.toml",
+            File::FreeParticles => "free_particles.toml",
         }
     }
 
@@ -66,6 +70,7 @@ impl File {
                 include_str!("../../../validation/closure_check_values.toml")
             }
             File::RandomArrays => include_str!("../../../validation/random_arrays.toml"),
+            File::FreeParticles => include_str!("../../../validation/free_particles.toml"),
         }
     }
 }

@@ -97,6 +97,10 @@ pub struct Particles {
     pub inertia: Vec<f64>,
     pub material: Vec<usize>,
     pub temperature: Vec<f64>,
+    /// Force (N) and torque (N m) held constant on each particle until replaced
+    /// ([`DemSystem::set_held_loads`]), added at every kick.
+    pub held_force: Vec<[f64; 3]>,
+    pub held_torque: Vec<[f64; 3]>,
 }
 
 impl Particles {
@@ -121,6 +125,8 @@ pub struct DemSystem {
     heat: Vec<f64>,
     external: Option<Box<dyn ExternalForces>>,
     dt: f64,
+    /// The contact time scale Δt is limited by (s), set by `initialise`.
+    time_scale: f64,
     time: f64,
     steps: u64,
     initialised: bool,
@@ -223,6 +229,7 @@ impl DemSystem {
             heat: Vec::new(),
             external: None,
             dt: 0.0,
+            time_scale: f64::INFINITY,
             time: 0.0,
             steps: 0,
             initialised: false,
@@ -272,6 +279,8 @@ impl DemSystem {
         ps.inertia.push(0.4 * mass * radius * radius);
         ps.material.push(material);
         ps.temperature.push(300.0);
+        ps.held_force.push([0.0; 3]);
+        ps.held_torque.push([0.0; 3]);
         self.initialised = false;
         Ok(index)
     }
@@ -313,6 +322,50 @@ impl DemSystem {
 
     pub fn set_external_forces(&mut self, external: Box<dyn ExternalForces>) {
         self.external = Some(external);
+    }
+
+    /// Hold force (N) and torque (N m) on particle `index` until replaced: a resolved
+    /// fluid's load while the contacts are sub-stepped inside one fluid stage (Kempe &
+    /// Fröhlich 2012; Costa et al. 2015). Unlike [`ExternalForces`] the held load enters
+    /// every kick, the first half kick of the next step included, so a new value acts
+    /// from the moment it is set.
+    pub fn set_held_loads(&mut self, index: usize, force: [f64; 3], torque: [f64; 3]) {
+        self.particles.held_force[index] = force;
+        self.particles.held_torque[index] = torque;
+    }
+
+    /// Advance by `duration` (s) in `substeps` equal steps (the step chosen at
+    /// initialisation is replaced). Refused if a step exceeds 20 % of the contact time
+    /// scale (see [`MAX_TIME_STEP_FRACTION`]).
+    pub fn advance(&mut self, duration: f64, substeps: usize) -> Result<()> {
+        if !self.initialised {
+            self.initialise()?;
+        }
+        let dt = duration / substeps.max(1) as f64;
+        positive("duration", duration)?;
+        let limit = MAX_TIME_STEP_FRACTION * self.time_scale;
+        if dt > limit {
+            return Err(Error::TimeStepTooLarge {
+                dt,
+                limit,
+                basis: format!(
+                    "{:.0} % of the contact time scale, {:.3e} s: more sub-steps",
+                    100.0 * MAX_TIME_STEP_FRACTION,
+                    self.time_scale
+                ),
+            });
+        }
+        self.dt = dt;
+        for _ in 0..substeps.max(1) {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    /// The contact time scale Δt is limited by (s): the Rayleigh time for Hertz–Mindlin,
+    /// the contact duration of a linear spring (available after initialisation).
+    pub fn contact_time_scale(&self) -> f64 {
+        self.time_scale
     }
 
     pub fn time_step(&self) -> f64 {
@@ -425,6 +478,7 @@ impl DemSystem {
             }
         }
         let (scale_t, basis) = self.time_scale();
+        self.time_scale = scale_t;
         self.dt = match self.params.time_step {
             Some(dt) => {
                 let limit = MAX_TIME_STEP_FRACTION * scale_t;
@@ -567,14 +621,15 @@ impl DemSystem {
     fn kick(&mut self, h: f64) {
         let p = &mut self.particles;
         let (force, torque) = (&self.force, &self.torque);
+        let (held_force, held_torque) = (&p.held_force, &p.held_torque);
         p.velocity
             .par_iter_mut()
             .zip(p.angular_velocity.par_iter_mut())
             .zip(p.mass.par_iter().zip(p.inertia.par_iter()))
             .enumerate()
             .for_each(|(i, ((v, w), (m, inertia)))| {
-                *v = axpy(h / m, force[i], *v);
-                *w = axpy(h / inertia, torque[i], *w);
+                *v = axpy(h / m, axpy(1.0, held_force[i], force[i]), *v);
+                *w = axpy(h / inertia, axpy(1.0, held_torque[i], torque[i]), *w);
             });
     }
 

@@ -423,7 +423,7 @@ pub enum ViscousStepping {
 
 impl ViscousStepping {
     /// A Fourier number that is positive and finite (Crank–Nicolson is stable at any).
-    fn check(self) -> Result<()> {
+    pub(crate) fn check(self) -> Result<()> {
         match self {
             ViscousStepping::CrankNicolson { fourier }
                 if !(fourier > 0.0 && fourier.is_finite()) =>
@@ -440,7 +440,7 @@ impl ViscousStepping {
 
     /// The diffusion scheme and time-step control at CFL `cfl` for kinematic viscosity
     /// `nu` (m²/s) on spacing `h` (m).
-    fn scheme(self, cfl: f64, nu: f64, h: f64) -> (Diffusion, TimeStepControl) {
+    pub(crate) fn scheme(self, cfl: f64, nu: f64, h: f64) -> (Diffusion, TimeStepControl) {
         match self {
             ViscousStepping::Explicit => (Diffusion::Explicit, TimeStepControl::adaptive(cfl)),
             ViscousStepping::CrankNicolson { fourier } => (
@@ -1084,9 +1084,8 @@ pub fn free_sphere_in_couette(
         0.5 * height,
         0.5 * height + 0.053 * h,
     ];
-    let sphere = Body::fixed(Shape::Sphere { radius: 0.5 }, centre).with_motion(Motion::Free {
-        density: density_ratio,
-    });
+    let sphere = Body::fixed(Shape::Sphere { radius: 0.5 }, centre)
+        .with_motion(Motion::free_rotation(density_ratio));
     fluid.set_immersed(ImmersedBoundaries::new(
         &grid,
         vec![sphere],

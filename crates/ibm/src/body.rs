@@ -2,9 +2,10 @@
 //!
 //! A body carries its rigid-body velocity V and angular velocity ω; the velocity it
 //! imposes on the fluid at a point x is V + ω × (x − c). A body with V = 0 keeps its
-//! markers fixed on the grid (stencils cached once); a body with V ≠ 0 moves them, its
-//! centre advancing as c(t) = c(t₀) + V (t − t₀) from where it was last placed, and its
-//! stencils are rebuilt every stage. Between steps the kinematics may be replaced from
+//! markers fixed on the grid (stencils cached once); a prescribed body with V ≠ 0 moves
+//! them, its centre advancing as c(t) = c(t₀) + V (t − t₀) from where it was last placed,
+//! and its stencils are rebuilt every stage; a free body ([`Motion::Free`]) moves as its
+//! Newton–Euler equations say, its stencils rebuilt after every stage it moved. Between steps the kinematics may be replaced from
 //! outside (an external DEM driving the bodies: [`crate::Fluid::set_body_kinematics`]).
 
 /// Body shape. A `Cylinder` is a 2-D disc (axis z) for nz = 1 scenes.
@@ -29,13 +30,41 @@ pub enum Motion {
     /// between steps).
     #[default]
     Prescribed,
-    /// Driven by the fluid: the spin follows the hydrodynamic torque, I dω/dt = T, updated
-    /// after every RK3 stage from the forcing's reaction and the change of the fluid's
-    /// angular momentum inside the body (Breugem 2012, eq. 14), which keeps density ratios
-    /// near 1 stable; `density` of the body (kg/m³). Only the centre held in place
-    /// (`fixed_position`, a sphere free to spin in a shear flow) is implemented so far:
-    /// free translation, gravity and contacts come with issue 12.
-    Free { density: f64 },
+    /// Driven by the fluid (and gravity and contacts): Newton–Euler for the rigid body,
+    /// m dV/dt = F and I dω/dt = T, advanced after every RK3 stage from the forcing's
+    /// reaction and the change of the fluid's momentum inside the body (Breugem 2012,
+    /// eqs. 13–14), which keeps density ratios near 1 stable (see `immersed::motion`).
+    /// `density` of the body (kg/m³); `fixed_position` holds the centre (free rotation
+    /// only, a sphere spinning freely in a shear flow), `fixed_rotation` the spin.
+    Free {
+        density: f64,
+        fixed_position: bool,
+        fixed_rotation: bool,
+    },
+}
+
+impl Motion {
+    /// Free to translate and rotate, of density ρ_p (kg/m³).
+    pub fn free(density: f64) -> Self {
+        Motion::Free {
+            density,
+            fixed_position: false,
+            fixed_rotation: false,
+        }
+    }
+
+    /// Free to rotate about a centre held in place, of density ρ_p (kg/m³).
+    pub fn free_rotation(density: f64) -> Self {
+        Motion::Free {
+            density,
+            fixed_position: true,
+            fixed_rotation: false,
+        }
+    }
+
+    pub fn is_free(&self) -> bool {
+        matches!(self, Motion::Free { .. })
+    }
 }
 
 /// Where a body is and how fast it moves (SI units).
@@ -78,17 +107,24 @@ impl Body {
         Body { motion, ..self }
     }
 
-    /// Moment of inertia about any axis through the centre (kg m²) of a sphere of density
-    /// ρ_p, (8/15)πρ_p R⁵, or of a disc `thickness` thick (the 2-D grid's cell),
-    /// (1/2)πρ_p R⁴ thickness.
-    pub fn moment_of_inertia(&self, density: f64, thickness: f64) -> f64 {
+    /// Volume (m³) of a sphere, (4/3)πR³, or of a disc `thickness` thick (the 2-D grid's
+    /// cell), πR² thickness.
+    pub fn volume(&self, thickness: f64) -> f64 {
         match self.shape {
-            Shape::Sphere { radius } => {
-                8.0 / 15.0 * std::f64::consts::PI * density * radius.powi(5)
-            }
-            Shape::Cylinder { radius } => {
-                0.5 * std::f64::consts::PI * density * radius.powi(4) * thickness
-            }
+            Shape::Sphere { radius } => 4.0 / 3.0 * std::f64::consts::PI * radius.powi(3),
+            Shape::Cylinder { radius } => std::f64::consts::PI * radius * radius * thickness,
+        }
+    }
+
+    /// Moment of inertia about any axis through the centre (kg m²) of a sphere of density
+    /// ρ_p, (2/5) m R², or of a disc about its axis, (1/2) m R² (`thickness` as in
+    /// [`Body::volume`]).
+    pub fn moment_of_inertia(&self, density: f64, thickness: f64) -> f64 {
+        let mass = density * self.volume(thickness);
+        let r2 = self.shape.radius().powi(2);
+        match self.shape {
+            Shape::Sphere { .. } => 0.4 * mass * r2,
+            Shape::Cylinder { .. } => 0.5 * mass * r2,
         }
     }
 
@@ -116,6 +152,12 @@ impl Body {
     /// Whether the body moves its markers over the grid (V ≠ 0).
     pub fn translates(&self) -> bool {
         self.velocity != [0.0; 3]
+    }
+
+    /// Whether the body follows a prescribed straight path, c(t) = c(t₀) + V (t − t₀).
+    /// A free body's centre is integrated instead (`immersed::motion`).
+    pub fn follows_prescribed_path(&self) -> bool {
+        self.motion == Motion::Prescribed && self.translates()
     }
 
     /// Rigid-body velocity at point x (m/s): V + ω × (x − c).

@@ -112,6 +112,10 @@ pub struct FluidParams {
     pub time_step: TimeStepControl,
     /// Uniform body force per unit volume (N/m³).
     pub body_force: [f64; 3],
+    /// Gravity (m/s²), acting on free bodies as their buoyant weight (m − ρV_p) g; the
+    /// fluid's own weight is in the pressure (p − ρ g·x). Along periodic axes the fluid
+    /// also carries the bodies' net weight as a uniform force (see `weight_balance`).
+    pub gravity: [f64; 3],
     /// Hold the bulk velocity along a periodic axis (reports the mean pressure gradient).
     pub mean_flow: Option<MeanFlowControl>,
     pub poisson: PoissonBackend,
@@ -126,6 +130,7 @@ impl Default for FluidParams {
             diffusion: Diffusion::Explicit,
             time_step: TimeStepControl::default(),
             body_force: [0.0; 3],
+            gravity: [0.0; 3],
             mean_flow: None,
             poisson: PoissonBackend::Spectral,
         }
@@ -150,6 +155,20 @@ impl FluidParams {
                 "body_force",
                 format!("{:?}", self.body_force),
                 "finite N/m³",
+            ));
+        }
+        if self.gravity.iter().any(|g| !g.is_finite()) {
+            return Err(invalid(
+                "gravity",
+                format!("{:?}", self.gravity),
+                "finite m/s²",
+            ));
+        }
+        if grid.is_two_dimensional() && self.gravity[2] != 0.0 {
+            return Err(invalid(
+                "gravity",
+                format!("{:?}", self.gravity),
+                "g_z = 0 on a 2-D grid (nz = 1)",
             ));
         }
         let fourier_limit = fourier_limit(grid);
@@ -405,7 +424,7 @@ impl Fluid {
     /// Their kernel stencils wrap on periodic axes and must stay clear of every other
     /// boundary (see `ImmersedBoundaries::attach`).
     pub fn set_immersed(&mut self, mut immersed: ImmersedBoundaries) -> Result<()> {
-        immersed.attach(&self.grid, Axis::ALL.map(|a| self.bcs.is_periodic(a)))?;
+        immersed.attach(&self.grid, &self.bcs)?;
         self.immersed = Some(immersed);
         Ok(())
     }
@@ -594,7 +613,13 @@ impl Fluid {
         self.hold_mean_flow(stage_dt, dt);
         clock.lap(&mut self.timings.projection);
         if let Some(ib) = &mut self.immersed {
-            ib.advance_free_bodies(&self.velocity, stage_dt, self.params.density);
+            ib.advance_free_bodies(
+                &self.velocity,
+                stage_dt,
+                dt,
+                self.params.density,
+                self.params.gravity,
+            )?;
         }
         self.fill_ghosts();
         clock.lap(&mut self.timings.boundaries);
@@ -604,6 +629,18 @@ impl Fluid {
     fn predict_velocity(&mut self, rk: &RkStage, dt: f64) {
         let explicit = self.params.diffusion == Diffusion::Explicit;
         let mut body_force = self.params.body_force;
+        if let Some(ib) = &self.immersed {
+            let balance = ib.weight_balance(
+                self.params.gravity,
+                self.params.density,
+                self.grid.lengths().iter().product(),
+                self.grid.h,
+                Axis::ALL.map(|a| self.bcs.is_periodic(a) && self.grid.n[a.index()] > 1),
+            );
+            for a in 0..3 {
+                body_force[a] += balance[a];
+            }
+        }
         if let Some(mf) = &self.params.mean_flow {
             body_force[mf.axis.index()] += self.mean_flow.driving_force;
         }

@@ -19,6 +19,7 @@ pub mod immersed;
 pub mod isolated;
 pub mod ops;
 pub mod output;
+pub mod particles;
 pub mod poisson;
 pub mod resolution;
 pub mod scene;

@@ -4,8 +4,11 @@
 //! Checkpoint format (version 1): one header line of `key=value` pairs, then the raw
 //! little-endian f64 values of u, v, w and p including ghost layers, in storage order.
 //! The header carries the grid, time, step count and mean-flow controller state, and the
-//! angular velocity of every free body (`spin{b}=ωx,ωy,ωz`, body index b), which is
-//! everything a step depends on: the RK3 scheme's first stage has ζ = 0, so no
+//! state of every free body (`spin{b}=ωx,ωy,ωz`, `centre{b}=…`, `velocity{b}=…`, body
+//! index b; files from before free translation carry only the spin; `inside{b}`, the
+//! fluid momentum inside it that the next stage differences against) and the stretched
+//! contact duration (`contact_time`, once contacts have started), which is everything a
+//! step depends on except the tangential history of contacts in progress: the RK3 scheme's first stage has ζ = 0, so no
 //! right-hand side of the previous step is needed, Δt follows from the velocity, and
 //! prescribed bodies' kinematics come from the flow the checkpoint is loaded into.
 
@@ -32,9 +35,35 @@ impl Fluid {
             self.mean_flow.step_mean_driving_force
         )
         .map_err(|e| io(path, e))?;
-        for (b, w_b) in self.free_spins() {
-            write!(w, " spin{b}={:e},{:e},{:e}", w_b[0], w_b[1], w_b[2])
+        for (b, k) in self.free_bodies() {
+            for (key, v) in [
+                ("spin", k.angular_velocity),
+                ("centre", k.centre),
+                ("velocity", k.velocity),
+            ] {
+                write!(w, " {key}{b}={:e},{:e},{:e}", v[0], v[1], v[2]).map_err(|e| io(path, e))?;
+            }
+        }
+        let inside = self
+            .immersed
+            .as_ref()
+            .and_then(|ib| ib.stage_momentum.as_ref());
+        for (b, _) in self.free_bodies() {
+            if let Some((p, l)) = inside.map(|m| m[b]) {
+                write!(
+                    w,
+                    " inside{b}={:e},{:e},{:e},{:e},{:e},{:e}",
+                    p[0], p[1], p[2], l[0], l[1], l[2]
+                )
                 .map_err(|e| io(path, e))?;
+            }
+        }
+        if let Some(t) = self
+            .immersed
+            .as_ref()
+            .and_then(|ib| ib.stretched_contact_time())
+        {
+            write!(w, " contact_time={t:e}").map_err(|e| io(path, e))?;
         }
         writeln!(w).map_err(|e| io(path, e))?;
         for field in self.velocity.iter().chain(std::iter::once(&self.pressure)) {
@@ -57,28 +86,41 @@ impl Fluid {
         self.mean_flow.driving_force = c.driving_force;
         self.mean_flow.bulk_before_correction = c.bulk_before_correction;
         self.mean_flow.step_mean_driving_force = c.step_mean_driving_force;
-        for (b, _) in self.free_spins() {
-            let spin = c.spins.get(&b).copied().ok_or_else(|| Error::Checkpoint {
+        for (b, now) in self.free_bodies() {
+            let vector = |key: &str| c.vectors.get(&format!("{key}{b}")).copied();
+            let angular_velocity = vector("spin").ok_or_else(|| Error::Checkpoint {
                 path: path.display().to_string(),
                 reason: format!("body {b} is free but the header has no `spin{b}`"),
             })?;
+            let k = crate::body::Kinematics {
+                centre: vector("centre").unwrap_or(now.centre),
+                velocity: vector("velocity").unwrap_or(now.velocity),
+                angular_velocity,
+            };
+            let time = self.time;
             self.immersed
                 .as_mut()
                 .expect("free bodies are immersed")
-                .set_free_spin(b, spin);
+                .set_kinematics(b, k, time)?;
+        }
+        if let (Some(t), Some(ib)) = (c.contact_time, self.immersed.as_mut()) {
+            ib.set_stretched_contact_time(t);
         }
         self.velocity_replaced();
+        if let Some(ib) = self.immersed.as_mut() {
+            ib.restore_stage_momentum(&self.velocity, &c.inside);
+        }
         Ok(())
     }
 
-    /// (body index, angular velocity) of every free body.
-    fn free_spins(&self) -> Vec<(usize, [f64; 3])> {
+    /// (body index, kinematics) of every free body.
+    fn free_bodies(&self) -> Vec<(usize, crate::body::Kinematics)> {
         self.immersed.as_ref().map_or(Vec::new(), |ib| {
             ib.bodies()
                 .iter()
                 .enumerate()
-                .filter(|(_, b)| matches!(b.motion, crate::body::Motion::Free { .. }))
-                .map(|(i, b)| (i, b.angular_velocity))
+                .filter(|(_, b)| b.motion.is_free())
+                .map(|(i, b)| (i, b.kinematics()))
                 .collect()
         })
     }
@@ -98,8 +140,13 @@ struct Checkpoint {
     driving_force: f64,
     bulk_before_correction: f64,
     step_mean_driving_force: f64,
-    /// Free bodies' angular velocities by body index.
-    spins: std::collections::HashMap<usize, [f64; 3]>,
+    /// Free bodies' vectors by key (`spin3`, `centre3`, `velocity3`).
+    vectors: std::collections::HashMap<String, [f64; 3]>,
+    /// Stretched contact duration (s), once contacts have started.
+    contact_time: Option<f64>,
+    /// Free bodies' internal fluid momentum and angular momentum per unit density at the
+    /// last stage, by body index.
+    inside: std::collections::HashMap<usize, ([f64; 3], [f64; 3])>,
     /// u, v, w, p with ghosts.
     fields: [Field; 4],
 }
@@ -162,23 +209,46 @@ fn read_checkpoint(path: &Path, grid: &Grid) -> Result<Checkpoint> {
         true => number("driving_force_step_mean")?,
         false => driving_force,
     };
-    let mut spins = std::collections::HashMap::new();
+    let mut vectors = std::collections::HashMap::new();
     for (key, value) in &pairs {
-        if let Some(b) = key.strip_prefix("spin") {
-            let b: usize = b
-                .parse()
-                .map_err(|_| bad(format!("`{key}` is not spin<body index>")))?;
+        let body_key = ["spin", "centre", "velocity"]
+            .iter()
+            .find_map(|prefix| key.strip_prefix(prefix).map(|b| (prefix, b)));
+        if let Some((prefix, b)) = body_key {
+            b.parse::<usize>()
+                .map_err(|_| bad(format!("`{key}` is not {prefix}<body index>")))?;
             let v: Vec<f64> = value
                 .split(',')
                 .map(str::parse)
                 .collect::<std::result::Result<_, _>>()
                 .map_err(|_| bad(format!("`{key}` is not three numbers")))?;
-            let spin: [f64; 3] = v
+            let vector: [f64; 3] = v
                 .try_into()
                 .map_err(|_| bad(format!("`{key}` is not three numbers")))?;
-            spins.insert(b, spin);
+            vectors.insert(key.to_string(), vector);
         }
     }
+    let mut inside = std::collections::HashMap::new();
+    for (key, value) in &pairs {
+        if let Some(b) = key.strip_prefix("inside") {
+            let b: usize = b
+                .parse()
+                .map_err(|_| bad(format!("`{key}` is not inside<body index>")))?;
+            let v: Vec<f64> = value
+                .split(',')
+                .map(str::parse)
+                .collect::<std::result::Result<_, _>>()
+                .map_err(|_| bad(format!("`{key}` is not six numbers")))?;
+            if v.len() != 6 {
+                return Err(bad(format!("`{key}` is not six numbers")));
+            }
+            inside.insert(b, ([v[0], v[1], v[2]], [v[3], v[4], v[5]]));
+        }
+    }
+    let contact_time = match pairs.contains_key("contact_time") {
+        true => Some(number("contact_time")?),
+        false => None,
+    };
     let mut fields = [0, 1, 2, 3].map(|_| Field::zeros(grid));
     let mut bytes = [0u8; 8];
     for field in fields.iter_mut() {
@@ -194,7 +264,9 @@ fn read_checkpoint(path: &Path, grid: &Grid) -> Result<Checkpoint> {
         driving_force,
         bulk_before_correction,
         step_mean_driving_force,
-        spins,
+        vectors,
+        contact_time,
+        inside,
         fields,
     })
 }

@@ -22,6 +22,7 @@
 //! advection = true
 //! diffusion = "explicit"      # or "crank-nicolson"
 //! body_force = [0.0, 0.0, 0.0]          # N/m³
+//! gravity = [0.0, 0.0, 0.0]             # m/s², acts on free bodies (buoyant weight)
 //! mean_flow = { axis = "x", bulk_velocity = 1.0 }   # needs a periodic axis
 //!
 //! [time]                      # adaptive step by default ...
@@ -42,9 +43,17 @@
 //! centre = [4.0, 3.0, 3.0]
 //! angular_velocity = [0.0, 0.0, 0.0]    # optional: rotation about the centre (rad/s)
 //! # velocity = [0.5, 0.0, 0.0]          # optional: translation at constant velocity (m/s)
-//! # motion = "free"                     # driven by the fluid (default "prescribed"),
-//! # density = 1000.0                    #   with its density (kg/m³) and, for now,
-//! # fixed_position = true               #   its centre held (free rotation only)
+//! # motion = "free"                     # driven by the fluid, gravity, contacts
+//! # density = 1000.0                    #   (default "prescribed"), its density (kg/m³);
+//! # fixed_position = true               #   optionally its centre held (free rotation)
+//! # fixed_rotation = true               #   or its spin held
+//!
+//! [contacts]                  # optional: free bodies collide with each other and walls
+//! mode = "stretched"          # or "real" (Hertz–Mindlin with young, poisson)
+//! contact_steps = 8           # stretched: contact duration in fluid steps
+//! restitution = 0.97          # dry
+//! friction = 0.3
+//! substeps = 20               # dem sub-steps per contact time
 //!
 //! # bodies_file = "positions.csv"       # x,y,z,radius rows (header line), spheres
 //!
@@ -65,6 +74,7 @@ use crate::error::{invalid, io, Error, Result};
 use crate::fluid::{Diffusion, Fluid, FluidParams, TimeStepControl};
 use crate::forcing::MeanFlowControl;
 use crate::grid::{Axis, Grid, Side};
+use crate::immersed::contacts::{ContactMode, ContactParams, DEFAULT_CONTACT_STEPS};
 use crate::immersed::{kernel::Kernel, ForcingParams, ImmersedBoundaries};
 use crate::output::{write_vtk, LoadsWriter};
 use serde::{Deserialize, Serialize};
@@ -84,6 +94,8 @@ pub struct Scene {
     pub forcing: ForcingSpec,
     #[serde(default)]
     pub bodies: Vec<BodySpec>,
+    /// Soft-sphere contacts of free bodies (none without the table).
+    pub contacts: Option<ContactsSpec>,
     /// CSV of sphere positions `x,y,z,radius` (header line), relative to the scene file.
     pub bodies_file: Option<PathBuf>,
     #[serde(default)]
@@ -175,6 +187,9 @@ pub struct FluidSpec {
     pub diffusion: DiffusionSpec,
     #[serde(default)]
     pub body_force: [f64; 3],
+    /// m/s², on free bodies as their buoyant weight (see [`FluidParams::gravity`]).
+    #[serde(default)]
+    pub gravity: [f64; 3],
     pub mean_flow: Option<MeanFlowSpec>,
 }
 
@@ -236,19 +251,26 @@ impl Default for ForcingSpec {
 }
 
 impl BodySpec {
-    /// `motion`, `density` and `fixed_position` of body `i` as a [`Motion`], refusing
-    /// keys that would be ignored.
+    /// `motion`, `density`, `fixed_position` and `fixed_rotation` of body `i` as a
+    /// [`Motion`], refusing keys that would be ignored.
     fn motion(&self, i: usize) -> Result<Motion> {
         let value = |v: String| format!("{v} (body {i})");
         match (self.motion.unwrap_or(MotionSpec::Prescribed), self.density) {
-            (MotionSpec::Prescribed, None) => match self.fixed_position {
-                Some(f) => Err(invalid(
-                    "bodies.fixed_position",
-                    value(f.to_string()),
-                    "only with motion = \"free\" (a prescribed body moves as given)",
-                )),
-                None => Ok(Motion::Prescribed),
-            },
+            (MotionSpec::Prescribed, None) => {
+                for (key, given) in [
+                    ("bodies.fixed_position", self.fixed_position),
+                    ("bodies.fixed_rotation", self.fixed_rotation),
+                ] {
+                    if let Some(f) = given {
+                        return Err(invalid(
+                            key,
+                            value(f.to_string()),
+                            "only with motion = \"free\" (a prescribed body moves as given)",
+                        ));
+                    }
+                }
+                Ok(Motion::Prescribed)
+            }
             (MotionSpec::Prescribed, Some(density)) => Err(invalid(
                 "bodies.density",
                 value(density.to_string()),
@@ -259,15 +281,82 @@ impl BodySpec {
                 value("missing".into()),
                 "the density of a free body, kg/m³ (motion = \"free\")",
             )),
-            (MotionSpec::Free, Some(density)) => match self.fixed_position {
-                Some(true) => Ok(Motion::Free { density }),
-                other => Err(invalid(
-                    "bodies.fixed_position",
-                    value(format!("{other:?}")),
-                    "true: a free body holds its centre for now (free rotation only; free translation is not implemented yet)",
-                )),
-            },
+            (MotionSpec::Free, Some(density)) => Ok(Motion::Free {
+                density,
+                fixed_position: self.fixed_position.unwrap_or(false),
+                fixed_rotation: self.fixed_rotation.unwrap_or(false),
+            }),
         }
+    }
+}
+
+/// `[contacts]`: how free bodies collide with each other and the walls (see
+/// [`crate::immersed::contacts`]). Every key has a default.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactsSpec {
+    /// `stretched` (default: a linear contact lasting `contact_steps` fluid steps) or
+    /// `real` (Hertz–Mindlin with `young` and `poisson`, resolved by sub-steps).
+    pub mode: Option<ContactModeSpec>,
+    /// Stretched contacts: duration in fluid steps (default 8).
+    pub contact_steps: Option<f64>,
+    /// Dry restitution coefficient (default 0.97).
+    pub restitution: Option<f64>,
+    /// Sliding friction coefficient (default 0.3).
+    pub friction: Option<f64>,
+    /// Real contacts: Young's modulus (Pa, default 1e7) and Poisson ratio (default 0.3).
+    pub young: Option<f64>,
+    pub poisson: Option<f64>,
+    /// `dem` sub-steps per contact time (default and least 20).
+    pub substeps: Option<usize>,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum ContactModeSpec {
+    Stretched,
+    Real,
+}
+
+impl ContactsSpec {
+    /// The contact parameters, refusing keys the mode does not use.
+    pub fn params(&self) -> Result<ContactParams> {
+        let defaults = ContactParams::default();
+        let mode = match (self.mode.unwrap_or(ContactModeSpec::Stretched), self.contact_steps) {
+            (ContactModeSpec::Stretched, steps) => ContactMode::Stretched {
+                contact_steps: steps.unwrap_or(DEFAULT_CONTACT_STEPS),
+            },
+            (ContactModeSpec::Real, None) => ContactMode::Real,
+            (ContactModeSpec::Real, Some(steps)) => {
+                return Err(invalid(
+                    "contacts.contact_steps",
+                    steps,
+                    "only with mode = \"stretched\" (a real contact lasts as long as its material says)",
+                ))
+            }
+        };
+        if let (ContactMode::Stretched { .. }, Some(young)) = (mode, self.young.or(self.poisson)) {
+            return Err(invalid(
+                "contacts.young",
+                young,
+                "young and poisson only with mode = \"real\" (a stretched contact's stiffness follows from its duration)",
+            ));
+        }
+        let m = defaults.material;
+        let params = ContactParams {
+            mode,
+            material: dem::Material {
+                restitution: self.restitution.unwrap_or(m.restitution),
+                friction: self.friction.unwrap_or(m.friction),
+                young: self.young.unwrap_or(m.young),
+                poisson: self.poisson.unwrap_or(m.poisson),
+                ..m
+            },
+            substeps_per_contact: self.substeps.unwrap_or(defaults.substeps_per_contact),
+            ..defaults
+        };
+        params.validate()?;
+        Ok(params)
     }
 }
 
@@ -288,11 +377,13 @@ pub struct BodySpec {
     pub angular_velocity: Option<[f64; 3]>,
     /// Translation at constant velocity (m/s), with or without rotation.
     pub velocity: Option<[f64; 3]>,
-    /// `prescribed` (default) or `free` (driven by the fluid: needs `density`, kg/m³, and
-    /// for now `fixed_position = true`, the centre held).
+    /// `prescribed` (default) or `free` (driven by the fluid, gravity and contacts: needs
+    /// `density`, kg/m³; `velocity` and `angular_velocity` are then its initial values;
+    /// `fixed_position = true` holds the centre, `fixed_rotation = true` the spin).
     pub motion: Option<MotionSpec>,
     pub density: Option<f64>,
     pub fixed_position: Option<bool>,
+    pub fixed_rotation: Option<bool>,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -364,8 +455,20 @@ pub struct SceneReport {
     pub wall_s: f64,
     /// Step-averaged loads of every body at the end: [fx, fy, fz, tx, ty, tz].
     pub loads: Vec<[f64; 6]>,
+    /// Where every body is and how it moves at the end.
+    pub bodies_final: Vec<BodyFinal>,
+    /// `real` or `stretched` when contacts are on.
+    pub contacts: Option<&'static str>,
     pub checkpoint: PathBuf,
     pub vtk_files: usize,
+}
+
+/// A body's state at the end of a run (m, m/s, rad/s).
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct BodyFinal {
+    pub centre: [f64; 3],
+    pub velocity: [f64; 3],
+    pub angular_velocity: [f64; 3],
 }
 
 impl Scene {
@@ -618,6 +721,7 @@ impl Scene {
                 DiffusionSpec::CrankNicolson => Diffusion::CrankNicolson,
             },
             body_force: f.body_force,
+            gravity: f.gravity,
             mean_flow: f.mean_flow.map(|m| MeanFlowControl {
                 axis: m.axis.into(),
                 bulk_velocity: m.bulk_velocity,
@@ -632,7 +736,17 @@ impl Scene {
         });
         let mut fluid = Fluid::new(grid.clone(), bcs, params)?;
         if !bodies.is_empty() {
-            fluid.set_immersed(ImmersedBoundaries::new(&grid, bodies, forcing)?)?;
+            let mut immersed = ImmersedBoundaries::new(&grid, bodies, forcing)?;
+            if let Some(contacts) = &self.contacts {
+                immersed = immersed.with_contacts(contacts.params()?)?;
+            }
+            fluid.set_immersed(immersed)?;
+        } else if self.contacts.is_some() {
+            return Err(invalid(
+                "contacts",
+                "given",
+                "only with [[bodies]] (there is nothing to collide)",
+            ));
         }
         if let Some(u) = inflow {
             fluid.set_velocity(|a, _| u[a.index()]);
@@ -702,6 +816,20 @@ impl Scene {
                     .collect()
             })
             .unwrap_or_default();
+        let bodies_final = fluid.immersed().map_or(Vec::new(), |ib| {
+            ib.bodies()
+                .iter()
+                .map(|b| BodyFinal {
+                    centre: b.centre,
+                    velocity: b.velocity,
+                    angular_velocity: b.angular_velocity,
+                })
+                .collect()
+        });
+        let contacts = fluid
+            .immersed()
+            .and_then(|ib| ib.contact_params())
+            .map(|c| c.mode.name());
         Ok(SceneReport {
             cells: fluid.grid().n,
             bodies: fluid.immersed().map_or(0, |ib| ib.bodies().len()),
@@ -709,6 +837,8 @@ impl Scene {
             time: fluid.time(),
             wall_s: start.elapsed().as_secs_f64(),
             loads,
+            bodies_final,
+            contacts,
             checkpoint,
             vtk_files,
         })

@@ -18,8 +18,10 @@
 //! caller replaces between steps ([`crate::Fluid::set_body_kinematics`]). Interpolation
 //! runs in parallel over markers.
 
+pub mod contacts;
 pub mod kernel;
 pub mod markers;
+mod motion;
 
 use crate::body::{Body, Kinematics, Motion, Shape};
 use crate::error::{invalid, Result};
@@ -133,11 +135,17 @@ pub struct ImmersedBoundaries {
     internal_momentum: Option<Vec<([f64; 3], [f64; 3])>>,
     /// The buffer the next measurement is written into.
     momentum_scratch: Vec<([f64; 3], [f64; 3])>,
-    /// Free bodies: the forcing's reaction torque over the current stage (N m, summed over
-    /// the passes), and the fluid's angular momentum per unit density inside each body at
-    /// the end of the last stage (m⁵/s; None until measured).
-    stage_torque: Vec<[f64; 3]>,
-    stage_angular_momentum: Option<Vec<[f64; 3]>>,
+    /// Free bodies: the forcing's reaction over the current stage (N, N m, summed over
+    /// the passes), and the fluid's momentum and angular momentum per unit density inside
+    /// each body at the end of the last stage (m⁴/s, m⁵/s; None until measured).
+    stage_loads: Vec<BodyLoads>,
+    /// The load each free body is advanced with over the current stage (scratch).
+    held: Vec<BodyLoads>,
+    pub(crate) stage_momentum: Option<Vec<([f64; 3], [f64; 3])>>,
+    /// Soft-sphere contacts between free bodies and with the walls (None: no contacts),
+    /// from `contact_params` when attached.
+    contact_params: Option<contacts::ContactParams>,
+    contacts: Option<contacts::Contacts>,
 }
 
 impl ImmersedBoundaries {
@@ -216,23 +224,71 @@ impl ImmersedBoundaries {
             interior: Vec::new(),
             internal_momentum: None,
             momentum_scratch: Vec::with_capacity(n),
-            stage_torque: vec![[0.0; 3]; n],
-            stage_angular_momentum: None,
+            stage_loads: vec![BodyLoads::default(); n],
+            held: vec![BodyLoads::default(); n],
+            stage_momentum: None,
+            contact_params: None,
+            contacts: None,
         })
+    }
+
+    /// The same bodies with soft-sphere contacts between free bodies and with the
+    /// no-slip faces ([`contacts`]).
+    pub fn with_contacts(mut self, params: contacts::ContactParams) -> Result<Self> {
+        params.validate()?;
+        self.contact_params = Some(params);
+        Ok(self)
+    }
+
+    /// The contact parameters, if contacts are on.
+    pub fn contact_params(&self) -> Option<&contacts::ContactParams> {
+        self.contacts
+            .as_ref()
+            .map(|c| c.params())
+            .or(self.contact_params.as_ref())
+    }
+
+    /// Duration of a stretched contact (s), once contacts have started.
+    pub fn stretched_contact_time(&self) -> Option<f64> {
+        self.contacts
+            .as_ref()
+            .and_then(|c| c.stretched_contact_time())
+    }
+
+    pub(crate) fn set_stretched_contact_time(&mut self, duration: f64) {
+        if let Some(c) = &mut self.contacts {
+            c.set_stretched_contact_time(duration);
+        }
+    }
+
+    /// How far a body may overlap a bounded face (m): only in soft contact.
+    fn contact_slack(&self, grid: &Grid) -> f64 {
+        self.contacts
+            .as_ref()
+            .map_or(0.0, |c| c.wall_overlap_allowed(grid.h))
     }
 
     /// Build the cached stencils for `grid` with the given periodic axes (called by
     /// `Fluid::set_immersed`). On a periodic axis the stencils wrap; on any other axis the
     /// kernel is renormalised over the field's unknowns (see `stencil`). A body crossing
     /// a bounded face is refused.
-    pub(crate) fn attach(&mut self, grid: &Grid, periodic: [bool; 3]) -> Result<()> {
+    pub(crate) fn attach(
+        &mut self,
+        grid: &Grid,
+        bcs: &crate::bc::BoundaryConditions,
+    ) -> Result<()> {
+        let periodic = Axis::ALL.map(|a| bcs.is_periodic(a));
         self.check_overlaps(grid, periodic)?;
+        self.contacts = match self.contact_params {
+            Some(params) => Some(contacts::Contacts::new(params, grid, bcs, &self.bodies)?),
+            None => None,
+        };
         let n = self.bodies.len();
         self.stencils = (0..n).map(|_| Default::default()).collect();
         self.interior = (0..n).map(|_| Default::default()).collect();
         self.near_boundary = false;
         for b in 0..n {
-            fits_bounded_faces(grid, periodic, b, &self.bodies[b])?;
+            fits_bounded_faces(grid, periodic, b, &self.bodies[b], 0.0)?;
             self.near_boundary |= self.rebuild_stencils(grid, periodic, b)?;
             interior_faces(grid, periodic, &self.bodies[b], &mut self.interior[b]);
         }
@@ -333,10 +389,11 @@ impl ImmersedBoundaries {
         Ok(near)
     }
 
-    /// Move translating bodies to their position at `time` (s) — anchor + V (t − t₀),
-    /// wrapped on periodic axes — and rebuild their stencils. Other bodies keep theirs.
+    /// Move bodies on a prescribed path to their position at `time` (s) — anchor +
+    /// V (t − t₀), wrapped on periodic axes — and rebuild their stencils. Other bodies
+    /// keep theirs (free bodies move in `advance_free_bodies`).
     pub(crate) fn move_to(&mut self, time: f64) -> Result<()> {
-        if !self.bodies.iter().any(Body::translates) {
+        if !self.bodies.iter().any(Body::follows_prescribed_path) {
             return Ok(());
         }
         let Some((grid, periodic)) = self.layout.take() else {
@@ -350,7 +407,7 @@ impl ImmersedBoundaries {
     fn move_translating(&mut self, grid: &Grid, periodic: [bool; 3], time: f64) -> Result<()> {
         let lengths = grid.lengths();
         for b in 0..self.bodies.len() {
-            if self.bodies[b].translates() {
+            if self.bodies[b].follows_prescribed_path() {
                 let (anchor, since) = self.anchors[b];
                 for a in 0..3 {
                     let mut x = anchor[a] + self.bodies[b].velocity[a] * (time - since);
@@ -359,7 +416,7 @@ impl ImmersedBoundaries {
                     }
                     self.bodies[b].centre[a] = x;
                 }
-                fits_bounded_faces(grid, periodic, b, &self.bodies[b])?;
+                fits_bounded_faces(grid, periodic, b, &self.bodies[b], 0.0)?;
                 // A moving body may reach the boundary layers at any stage: refresh
                 // ghosts from then on.
                 self.near_boundary |= self.rebuild_stencils(grid, periodic, b)?;
@@ -423,9 +480,9 @@ impl ImmersedBoundaries {
             ..self.bodies[b]
         };
         check_motion(b, &placed)?;
-        fits_bounded_faces(grid, periodic, b, &placed)?;
+        fits_bounded_faces(grid, periodic, b, &placed, self.contact_slack(grid))?;
         let previous = std::mem::replace(&mut self.bodies[b], placed);
-        if !placed.translates() {
+        if !placed.follows_prescribed_path() {
             match self.rebuild_stencils(grid, periodic, b) {
                 Ok(near) => self.near_boundary |= near,
                 Err(e) => {
@@ -439,7 +496,7 @@ impl ImmersedBoundaries {
         self.anchors[b] = (centre, time);
         // Its interior moved: the momenta inside are remeasured before they are differenced.
         self.internal_momentum = None;
-        self.stage_angular_momentum = None;
+        self.stage_momentum = None;
         Ok(())
     }
 
@@ -530,7 +587,7 @@ impl ImmersedBoundaries {
                 });
             for (b, set) in self.markers.iter().enumerate() {
                 let acc = &mut self.accumulating[b];
-                let free = matches!(self.bodies[b].motion, Motion::Free { .. });
+                let free = self.bodies[b].motion.is_free();
                 for (o, f) in set.offsets.iter().zip(&self.scratch[b]) {
                     // Reaction on the body: −ρ F ΔV, and its moment about the centre.
                     let fb = f.map(|v| -density * v * set.volume);
@@ -544,8 +601,10 @@ impl ImmersedBoundaries {
                         acc.torque[a] += weight * t[a];
                     }
                     if free {
+                        let stage = &mut self.stage_loads[b];
                         for a in 0..3 {
-                            self.stage_torque[b][a] += t[a];
+                            stage.force[a] += fb[a];
+                            stage.torque[a] += t[a];
                         }
                     }
                 }
@@ -609,55 +668,6 @@ impl ImmersedBoundaries {
         );
     }
 
-    /// Restore a free body's spin (from a checkpoint).
-    pub(crate) fn set_free_spin(&mut self, b: usize, spin: [f64; 3]) {
-        self.bodies[b].angular_velocity = spin;
-    }
-
-    fn has_free_bodies(&self) -> bool {
-        self.bodies
-            .iter()
-            .any(|b| matches!(b.motion, Motion::Free { .. }))
-    }
-
-    /// Free bodies, after a stage of length `stage_dt` (its projected velocity
-    /// `velocity`): I (ω^k − ω^(k−1)) = T_IBM 2α_kΔt + ρ_f (L^k − L^(k−1)), with T_IBM the
-    /// forcing's reaction torque over the stage and L the fluid's angular momentum inside
-    /// the body (Breugem 2012, eq. 14 for the rotation; ρ_f `density`). The next stage
-    /// forces the new spin.
-    pub(crate) fn advance_free_bodies(
-        &mut self,
-        velocity: &[Field; 3],
-        stage_dt: f64,
-        density: f64,
-    ) {
-        if !self.has_free_bodies() {
-            return;
-        }
-        let thickness = self.layout.as_ref().map_or(1.0, |(grid, _)| grid.h);
-        let mut before = self
-            .stage_angular_momentum
-            .take()
-            .expect("measured at the start of the step");
-        for (b, body) in self.bodies.iter_mut().enumerate() {
-            if let Motion::Free {
-                density: body_density,
-            } = body.motion
-            {
-                let (_, now) = momentum_inside(&self.interior[b], velocity);
-                let inertia = body.moment_of_inertia(body_density, thickness);
-                for a in 0..3 {
-                    body.angular_velocity[a] += (self.stage_torque[b][a] * stage_dt
-                        + density * (now[a] - before[b][a]))
-                        / inertia;
-                }
-                before[b] = now;
-            }
-        }
-        self.stage_torque.fill([0.0; 3]);
-        self.stage_angular_momentum = Some(before);
-    }
-
     /// Fluid momentum and angular momentum per unit density inside each body, ∫ u dV and
     /// ∫ r × u dV (m⁴/s, m⁵/s), as of the end of the last step.
     pub fn internal_momentum(&self) -> Option<&[([f64; 3], [f64; 3])]> {
@@ -671,11 +681,11 @@ impl ImmersedBoundaries {
             self.measure_internal_momentum(velocity, &mut now);
             self.internal_momentum = Some(now);
         }
-        if self.stage_angular_momentum.is_none() && self.has_free_bodies() {
-            self.stage_angular_momentum = Some(
+        if self.stage_momentum.is_none() && self.has_free_bodies() {
+            self.stage_momentum = Some(
                 self.interior
                     .iter()
-                    .map(|faces| momentum_inside(faces, velocity).1)
+                    .map(|faces| momentum_inside(faces, velocity))
                     .collect(),
             );
         }
@@ -684,7 +694,7 @@ impl ImmersedBoundaries {
     /// The velocity was replaced (initial condition, checkpoint): remeasure next step.
     pub(crate) fn forget_internal_momentum(&mut self) {
         self.internal_momentum = None;
-        self.stage_angular_momentum = None;
+        self.stage_momentum = None;
     }
 
     /// Close a step of length `dt`: add the rate of change of the fluid momentum inside
@@ -742,9 +752,14 @@ fn momentum_inside(
     (p, l)
 }
 
-/// A free body's density, and its centre held (free translation is not implemented yet).
+/// A free body's density, and no velocity along a held degree of freedom.
 fn check_motion(b: usize, body: &Body) -> Result<()> {
-    if let Motion::Free { density } = body.motion {
+    if let Motion::Free {
+        density,
+        fixed_position,
+        fixed_rotation,
+    } = body.motion
+    {
         if !(density.is_finite() && density > 0.0) {
             return Err(invalid(
                 "body density",
@@ -752,11 +767,21 @@ fn check_motion(b: usize, body: &Body) -> Result<()> {
                 "a finite ρ_p > 0 kg/m³ for a free body",
             ));
         }
-        if body.translates() {
+        if fixed_position && body.translates() {
             return Err(invalid(
                 "body velocity",
-                format!("{:?} (free body {b})", body.velocity),
-                "[0, 0, 0]: a free body holds its centre (free rotation only; free translation is not implemented yet)",
+                format!("{:?} (free body {b} with fixed_position)", body.velocity),
+                "[0, 0, 0]: its centre is held",
+            ));
+        }
+        if fixed_rotation && body.angular_velocity != [0.0; 3] {
+            return Err(invalid(
+                "body angular_velocity",
+                format!(
+                    "{:?} (free body {b} with fixed_rotation)",
+                    body.angular_velocity
+                ),
+                "[0, 0, 0]: its rotation is held",
             ));
         }
     }
@@ -798,7 +823,11 @@ fn check_kinematics(grid: &Grid, b: usize, k: &Kinematics) -> Result<()> {
 
 /// Faces of each velocity component inside `body`, with the volume fraction of their
 /// control volume from the level set φ = |x − c| − R (α = clamp(½ − φ/h, 0, 1)), times h³,
-/// and their position relative to the centre (minimum image on periodic axes).
+/// and their position relative to the centre (minimum image on periodic axes). The
+/// weights of each component are rescaled to sum to the body's exact volume: the raw sum
+/// jitters by about 0.1 % as a body moves over the grid, which in ρ_f d/dt ∫u dV would
+/// shake a free body at that size every step; rescaled, a uniform velocity inside gives
+/// the same momentum wherever the body sits.
 fn interior_faces(
     grid: &Grid,
     periodic: [bool; 3],
@@ -847,14 +876,26 @@ fn interior_faces(
                 }
             }
         }
+        let sum: f64 = faces.iter().map(|f| f.1).sum();
+        if sum > 0.0 {
+            let scale = body.volume(h) / sum;
+            faces.iter_mut().for_each(|f| f.1 *= scale);
+        }
     }
 }
 
 /// A body may come close to a bounded face (the kernel is renormalised there) but not
 /// cross it.
-fn fits_bounded_faces(grid: &Grid, periodic: [bool; 3], b: usize, body: &Body) -> Result<()> {
+/// `slack` (m): how far a body in soft contact may overlap a face.
+fn fits_bounded_faces(
+    grid: &Grid,
+    periodic: [bool; 3],
+    b: usize,
+    body: &Body,
+    slack: f64,
+) -> Result<()> {
     let lengths = grid.lengths();
-    let r = body.shape.radius();
+    let r = body.shape.radius() - slack;
     for a in (0..3).filter(|&a| !periodic[a] && grid.n[a] > 1) {
         let (lo, hi) = (grid.origin[a] + r, grid.origin[a] + lengths[a] - r);
         if !(lo..=hi).contains(&body.centre[a]) {

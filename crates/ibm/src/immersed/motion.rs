@@ -1,0 +1,274 @@
+//! Newton–Euler for free bodies, coupled to the flow stage by stage (Breugem 2012).
+//!
+//! After the projection of RK3 stage k (length 2α_kΔt) the load on a free body is
+//!
+//!   F^k = −ρ_f Σ_l F_l ΔV_l + ρ_f (∫u dV|^k − ∫u dV|^(k−1)) / (2α_kΔt) + (m − ρ_f V_p) g,
+//!   T^k = −ρ_f Σ_l r_l × F_l ΔV_l + ρ_f (∫r × u dV|^k − ∫r × u dV|^(k−1)) / (2α_kΔt),
+//!
+//! the forcing's reaction summed over the passes, the rate of change of the fluid's
+//! momentum inside the body (from the level-set volume fractions of the faces inside it;
+//! with it density ratios down to about 0.5 stay stable, where Uhlmann's rigid-fluid
+//! approximation fails below 1.2) and the buoyant weight (gravity enters the fluid only
+//! through the pressure, which then is p − ρ_f g·x). Held constant over the stage, it
+//! advances the body exactly — V^k = V^(k−1) + 2α_kΔt F^k/m, x^k = x^(k−1) +
+//! α_kΔt (V^k + V^(k−1)), ω^k = ω^(k−1) + 2α_kΔt T^k/I — or, with contacts, through
+//! sub-steps of the `dem` integrator ([`super::contacts`]). The next stage forces the new
+//! position and velocity. Each internal momentum ∫u dV|^k is measured over the body where
+//! it sits during stage k (from the end of stage k − 1), so the differences telescope:
+//! the fluid–body exchange conserves ρ_f Σ u h³ + Σ m V − ρ_f Σ ∫u dV to round-off in a
+//! periodic box (the test below), whereas re-measuring at the new position after every
+//! move would drop a term of the size of the volume-fraction jitter each time.
+
+use super::{fits_bounded_faces, interior_faces, momentum_inside, BodyLoads, ImmersedBoundaries};
+use crate::body::Motion;
+use crate::error::{invalid, Result};
+
+impl ImmersedBoundaries {
+    pub(crate) fn has_free_bodies(&self) -> bool {
+        self.bodies.iter().any(|b| b.motion.is_free())
+    }
+
+    /// Free bodies after a stage of length `stage_dt` (s) of a step `dt` long, from its
+    /// projected velocity `velocity`; ρ_f `density` (kg/m³), `gravity` (m/s²). Fails if a
+    /// body would cross a bounded face (no contacts) or its contacts fail.
+    pub(crate) fn advance_free_bodies(
+        &mut self,
+        velocity: &[crate::field::Field; 3],
+        stage_dt: f64,
+        dt: f64,
+        density: f64,
+        gravity: [f64; 3],
+    ) -> Result<()> {
+        if !self.has_free_bodies() {
+            return Ok(());
+        }
+        let (grid, periodic) = self.layout.take().expect("attached before stepping");
+        let thickness = grid.h;
+        let mut before = self
+            .stage_momentum
+            .take()
+            .expect("measured at the start of the step");
+        for (b, body) in self.bodies.iter().enumerate() {
+            let load = &mut self.held[b];
+            *load = BodyLoads::default();
+            let Motion::Free {
+                density: body_density,
+                fixed_position,
+                fixed_rotation,
+            } = body.motion
+            else {
+                continue;
+            };
+            let (p, l) = momentum_inside(&self.interior[b], velocity);
+            let measured_before = std::mem::replace(&mut before[b], (p, l));
+            let volume = body.volume(thickness);
+            let mass = body_density * volume;
+            let stage = &self.stage_loads[b];
+            for a in 0..3 {
+                if !fixed_position {
+                    load.force[a] = stage.force[a]
+                        + density * (p[a] - measured_before.0[a]) / stage_dt
+                        + (mass - density * volume) * gravity[a];
+                }
+                if !fixed_rotation {
+                    load.torque[a] =
+                        stage.torque[a] + density * (l[a] - measured_before.1[a]) / stage_dt;
+                }
+            }
+        }
+        let result = match &mut self.contacts {
+            Some(contacts) => {
+                contacts.advance(&mut self.bodies, &self.held, stage_dt, dt, gravity, density)
+            }
+            None => {
+                for (body, load) in self.bodies.iter_mut().zip(&self.held) {
+                    advance_held(body, load, stage_dt, thickness);
+                }
+                Ok(())
+            }
+        };
+        let slack = self.contact_slack(&grid);
+        let result = result.and_then(|()| {
+            let lengths = grid.lengths();
+            for b in 0..self.bodies.len() {
+                let Motion::Free { fixed_position, .. } = self.bodies[b].motion else {
+                    continue;
+                };
+                if !fixed_position {
+                    let body = &mut self.bodies[b];
+                    for a in (0..3).filter(|&a| periodic[a] && grid.n[a] > 1) {
+                        body.centre[a] = grid.origin[a]
+                            + (body.centre[a] - grid.origin[a]).rem_euclid(lengths[a]);
+                    }
+                    fits_bounded_faces(&grid, periodic, b, &self.bodies[b], slack).map_err(
+                        |e| match self.contacts {
+                            Some(_) => e,
+                            None => invalid(
+                                "contacts",
+                                format!("none, and free body {b} reached a wall ({e})"),
+                                "a [contacts] section (Fluid contacts) for bodies that touch walls",
+                            ),
+                        },
+                    )?;
+                    self.near_boundary |= self.rebuild_stencils(&grid, periodic, b)?;
+                    interior_faces(&grid, periodic, &self.bodies[b], &mut self.interior[b]);
+                }
+            }
+            Ok(())
+        });
+        self.stage_loads.fill(BodyLoads::default());
+        self.stage_momentum = Some(before);
+        self.layout = Some((grid, periodic));
+        result
+    }
+
+    /// After a restart: the internal momenta of every body measured now, those of free
+    /// bodies replaced by the checkpoint's (measured where the body sat during the last
+    /// stage, which the next difference needs).
+    pub(crate) fn restore_stage_momentum(
+        &mut self,
+        velocity: &[crate::field::Field; 3],
+        saved: &std::collections::HashMap<usize, ([f64; 3], [f64; 3])>,
+    ) {
+        if saved.is_empty() {
+            return;
+        }
+        let mut now: Vec<_> = self
+            .interior
+            .iter()
+            .map(|faces| momentum_inside(faces, velocity))
+            .collect();
+        for (&b, &m) in saved {
+            if let Some(slot) = now.get_mut(b) {
+                *slot = m;
+            }
+        }
+        self.stage_momentum = Some(now);
+    }
+
+    /// Net weight the free bodies put on the fluid per unit volume (N/m³) along the
+    /// periodic axes of a box of volume `box_volume` (m³): in a periodic box nothing else
+    /// carries Σ (m − ρ_f V_p) g, so the fluid gets a uniform force −Σ(m − ρ_f V_p) g /
+    /// V_box, a mean pressure gradient that keeps the mixture from accelerating.
+    pub(crate) fn weight_balance(
+        &self,
+        gravity: [f64; 3],
+        density: f64,
+        box_volume: f64,
+        thickness: f64,
+        periodic: [bool; 3],
+    ) -> [f64; 3] {
+        let mut force = [0.0; 3];
+        for body in &self.bodies {
+            if let Motion::Free {
+                density: body_density,
+                fixed_position: false,
+                ..
+            } = body.motion
+            {
+                let excess = (body_density - density) * body.volume(thickness);
+                for a in (0..3).filter(|&a| periodic[a]) {
+                    force[a] -= excess * gravity[a] / box_volume;
+                }
+            }
+        }
+        force
+    }
+}
+
+/// A body under a load held over `stage_dt` (s): the exact solution of m dV/dt = F,
+/// I dω/dt = T with F, T constant (the centre by the trapezoidal rule, which is exact
+/// here). Prescribed bodies have no load and are left alone.
+fn advance_held(body: &mut crate::body::Body, load: &BodyLoads, stage_dt: f64, thickness: f64) {
+    let Motion::Free { density, .. } = body.motion else {
+        return;
+    };
+    let mass = density * body.volume(thickness);
+    let inertia = body.moment_of_inertia(density, thickness);
+    for a in 0..3 {
+        let v0 = body.velocity[a];
+        body.velocity[a] += stage_dt * load.force[a] / mass;
+        body.centre[a] += 0.5 * stage_dt * (v0 + body.velocity[a]);
+        body.angular_velocity[a] += stage_dt * load.torque[a] / inertia;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::body::{Body, Motion, Shape};
+    use crate::immersed::{ForcingParams, ImmersedBoundaries};
+    use crate::{Axis, BoundaryConditions, Fluid, FluidParams, Grid, TimeStepControl};
+
+    /// ρ_f Σ u h³ + m V − ρ_f ∫u dV over a free sphere in a periodic box: advection,
+    /// diffusion and the projection conserve the fluid's total momentum, the spreading puts
+    /// exactly the reaction's impulse into it, and the internal-momentum differences
+    /// telescope, so the sum holds to round-off while the sphere (ρ_p/ρ_f = 1.5, under
+    /// gravity with the weight balance) is accelerated by a sheared stream.
+    #[test]
+    fn fluid_and_free_sphere_conserve_momentum_in_a_periodic_box() {
+        let h = 1.0 / 6.0;
+        let grid = Grid::new([16, 16, 16], h)
+            .unwrap()
+            .with_ghost_layers(2)
+            .unwrap();
+        let params = FluidParams {
+            density: 1.0,
+            viscosity: 0.05,
+            gravity: [0.0, -1.0, 0.0],
+            time_step: TimeStepControl::Fixed(0.02),
+            ..Default::default()
+        };
+        let mut fluid = Fluid::new(grid.clone(), BoundaryConditions::periodic(), params).unwrap();
+        let centre = [1.31, 1.27, 1.36];
+        let sphere =
+            Body::fixed(Shape::Sphere { radius: 0.5 }, centre).with_motion(Motion::free(1.5));
+        fluid
+            .set_immersed(
+                ImmersedBoundaries::new(&grid, vec![sphere], ForcingParams::default()).unwrap(),
+            )
+            .unwrap();
+        let length = grid.lengths()[1];
+        fluid.set_velocity(|a, x| match a {
+            Axis::X => 1.0 + 0.5 * (2.0 * std::f64::consts::PI * x[1] / length).sin(),
+            _ => 0.0,
+        });
+        let total = |fluid: &Fluid| -> [f64; 3] {
+            let ib = fluid.immersed().unwrap();
+            let body = ib.bodies()[0];
+            let mass = 1.5 * body.volume(h);
+            let inside = ib.stage_momentum.as_ref().map_or([0.0; 3], |m| m[0].0);
+            [0, 1, 2].map(|a| {
+                fluid.velocity()[a].sum() * h.powi(3) + mass * body.velocity[a] - inside[a]
+            })
+        };
+        fluid.step().unwrap();
+        let start = total(&fluid);
+        let speed_start = fluid.immersed().unwrap().bodies()[0].velocity;
+        for _ in 0..20 {
+            fluid.step().unwrap();
+        }
+        let end = total(&fluid);
+        let body = fluid.immersed().unwrap().bodies()[0];
+        let scale = start[0].abs();
+        for a in 0..3 {
+            assert!(
+                (end[a] - start[a]).abs() < 1e-12 * scale,
+                "component {a}: {} -> {}",
+                start[a],
+                end[a]
+            );
+        }
+        // Not a trivial conservation: the sphere was accelerated and moved.
+        assert!(
+            body.velocity[0] - speed_start[0] > 0.05,
+            "{:?}",
+            body.velocity
+        );
+        assert!(
+            body.velocity[1] < speed_start[1] - 0.01,
+            "{:?}",
+            body.velocity
+        );
+        assert!(body.centre[0] - centre[0] > 0.05, "{:?}", body.centre);
+    }
+}

@@ -1,0 +1,246 @@
+//! Free particles in canned set-ups: a sphere settling onto the floor of a closed box
+//! (ten Cate et al. 2002, Phys. Fluids 14, 4012; reference README §9).
+//!
+//! The sphere is released from rest on the box's vertical axis with its bottom `gap`
+//! above the floor; gravity is −z, every face a no-slip wall, and the sphere lands on the
+//! floor through the `dem` contact of [`crate::immersed::contacts`] (stretched by
+//! default). SI units throughout.
+
+use crate::arrays::ViscousStepping;
+use crate::body::{Body, Motion, Shape};
+use crate::error::{invalid, Result};
+use crate::immersed::contacts::ContactParams;
+use crate::immersed::{ForcingParams, ImmersedBoundaries};
+use crate::resolution::check_d_over_dx;
+use crate::{Axis, BoundaryConditions, Fluid, FluidParams, Grid, VelocityBc};
+use serde::Serialize;
+use std::time::Instant;
+
+/// Standard gravity (m/s²).
+pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// A sphere settling in a closed box.
+#[derive(Clone, Copy, Debug)]
+pub struct SettlingCase {
+    /// Sphere diameter D (m).
+    pub diameter: f64,
+    /// Sphere density ρ_p (kg/m³).
+    pub density: f64,
+    /// Fluid density ρ_f (kg/m³) and dynamic viscosity μ (Pa s).
+    pub fluid_density: f64,
+    pub viscosity: f64,
+    /// Box extents L_x, L_y, L_z (m), z vertical; rounded to whole cells.
+    pub box_size: [f64; 3],
+    /// Initial gap between the sphere's bottom and the floor (m).
+    pub gap: f64,
+    pub d_over_dx: f64,
+    /// Simulated time (s); `None`: twice the time to fall the gap at the estimated
+    /// terminal speed (Schiller–Naumann in an unbounded fluid).
+    pub end_time: Option<f64>,
+    /// |g| (m/s², along −z).
+    pub gravity: f64,
+    pub stepping: ViscousStepping,
+    pub cfl: f64,
+    pub contacts: ContactParams,
+}
+
+impl SettlingCase {
+    /// ten Cate et al.'s nylon sphere (D 15 mm, ρ_p 1120 kg/m³) in their 100 × 100 × 160
+    /// mm box, released 120 mm above the floor, in a fluid of density `fluid_density` and
+    /// viscosity `viscosity` (E1: 970, 0.373; E2: 965, 0.212).
+    pub fn ten_cate(fluid_density: f64, viscosity: f64, d_over_dx: f64) -> Self {
+        SettlingCase {
+            diameter: 0.015,
+            density: 1120.0,
+            fluid_density,
+            viscosity,
+            box_size: [0.1, 0.1, 0.16],
+            gap: 0.12,
+            d_over_dx,
+            end_time: None,
+            gravity: STANDARD_GRAVITY,
+            stepping: ViscousStepping::CrankNicolson { fourier: 1.0 },
+            cfl: 0.5,
+            contacts: ContactParams::default(),
+        }
+    }
+
+    /// Terminal speed in an unbounded fluid (m/s) from the Schiller–Naumann drag,
+    /// C_d = 24/Re (1 + 0.15 Re^0.687), balancing the buoyant weight (fixed-point
+    /// iteration from the Stokes speed); for the default end time only.
+    pub fn estimated_terminal_speed(&self) -> f64 {
+        let (d, mu, rho) = (self.diameter, self.viscosity, self.fluid_density);
+        let stokes = (self.density - rho) * self.gravity * d * d / (18.0 * mu);
+        let mut u = stokes;
+        for _ in 0..50 {
+            let re = rho * u * d / mu;
+            u = stokes / (1.0 + 0.15 * re.powf(0.687));
+        }
+        u
+    }
+
+    fn validate(&self) -> Result<()> {
+        check_d_over_dx(self.d_over_dx)?;
+        self.stepping.check()?;
+        for (name, v, unit) in [
+            ("diameter", self.diameter, "m"),
+            ("density", self.density, "kg/m³"),
+            ("fluid_density", self.fluid_density, "kg/m³"),
+            ("viscosity", self.viscosity, "Pa s"),
+            ("gravity", self.gravity, "m/s²"),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(name, v, format!("a finite value > 0 {unit}")));
+            }
+        }
+        if !(self.density > self.fluid_density) {
+            return Err(invalid(
+                "density",
+                self.density,
+                format!(
+                    "> the fluid's {} kg/m³: the sphere must sink",
+                    self.fluid_density
+                ),
+            ));
+        }
+        let [lx, ly, lz] = self.box_size;
+        let d = self.diameter;
+        if !(lx.min(ly) > 2.0 * d && lx.is_finite() && ly.is_finite()) {
+            return Err(invalid(
+                "box",
+                format!("{:?}", self.box_size),
+                format!("L_x, L_y > 2 D = {:.4e} m, finite", 2.0 * d),
+            ));
+        }
+        if !(self.gap >= 0.0 && self.gap + d < lz) {
+            return Err(invalid(
+                "gap",
+                self.gap,
+                format!(
+                    "0 <= gap < L_z − D = {:.4e} m (the sphere inside the box)",
+                    lz - d
+                ),
+            ));
+        }
+        if let Some(t) = self.end_time.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            return Err(invalid("end_time", t, "a finite time > 0 s"));
+        }
+        if !(self.cfl > 0.0 && self.cfl <= crate::fluid::CFL_LIMIT) {
+            return Err(invalid("cfl", self.cfl, "0 < CFL <= √3"));
+        }
+        Ok(())
+    }
+}
+
+/// Trajectory samples, one per fluid step: time (s), height of the centre above the
+/// floor (m), vertical velocity (m/s).
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct Trajectory {
+    pub t: Vec<f64>,
+    pub z: Vec<f64>,
+    pub w: Vec<f64>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct SettlingReport {
+    /// Largest settling speed (m/s) and when (s).
+    pub u_max: f64,
+    pub time_u_max: f64,
+    /// ρ_f u_max D/μ and ρ_p u_max D/(9μ).
+    pub re_max: f64,
+    pub st_max: f64,
+    /// Gap between the sphere's bottom and the floor at the end, and its least value (m;
+    /// negative: overlap in contact).
+    pub final_gap: f64,
+    pub min_gap: f64,
+    pub trajectory: Trajectory,
+    pub d_over_dx: f64,
+    pub density_ratio: f64,
+    /// The box as rounded to whole cells (m).
+    pub box_size: [f64; 3],
+    pub end_time: f64,
+    pub contacts: &'static str,
+    pub diffusion: crate::Diffusion,
+    pub cells: [usize; 3],
+    pub steps: u64,
+    pub wall_s: f64,
+}
+
+/// Run a settling sphere; `progress(time, height)` after every step.
+pub fn settling(case: &SettlingCase, mut progress: impl FnMut(f64, f64)) -> Result<SettlingReport> {
+    case.validate()?;
+    let start = Instant::now();
+    let d = case.diameter;
+    let h = d / case.d_over_dx;
+    let cells = case.box_size.map(|l| (l / h).round().max(1.0) as usize);
+    let grid =
+        Grid::new(cells, h)?.with_ghost_layers(ForcingParams::default().kernel.ghost_layers())?;
+    let lengths = grid.lengths();
+    let bcs = Axis::ALL
+        .into_iter()
+        .fold(BoundaryConditions::periodic(), |b, a| {
+            b.with_both(a, VelocityBc::no_slip())
+        });
+    let nu = case.viscosity / case.fluid_density;
+    let (diffusion, time_step) = case.stepping.scheme(case.cfl, nu, h);
+    let params = FluidParams {
+        density: case.fluid_density,
+        viscosity: case.viscosity,
+        diffusion,
+        time_step,
+        gravity: [0.0, 0.0, -case.gravity],
+        ..Default::default()
+    };
+    let mut fluid = Fluid::new(grid.clone(), bcs, params)?;
+    let radius = 0.5 * d;
+    let centre = [0.5 * lengths[0], 0.5 * lengths[1], radius + case.gap];
+    let sphere =
+        Body::fixed(Shape::Sphere { radius }, centre).with_motion(Motion::free(case.density));
+    fluid.set_immersed(
+        ImmersedBoundaries::new(&grid, vec![sphere], ForcingParams::default())?
+            .with_contacts(case.contacts)?,
+    )?;
+    let end_time = case
+        .end_time
+        .unwrap_or_else(|| 2.0 * case.gap.max(d) / case.estimated_terminal_speed());
+    let mut trajectory = Trajectory::default();
+    let (mut u_max, mut time_u_max, mut min_gap) = (0.0f64, 0.0, case.gap);
+    let record = |fluid: &Fluid, trajectory: &mut Trajectory| {
+        let body = fluid.immersed().expect("set above").bodies()[0];
+        let (z, w) = (body.centre[2], body.velocity[2]);
+        trajectory.t.push(fluid.time());
+        trajectory.z.push(z);
+        trajectory.w.push(w);
+        (z, w)
+    };
+    record(&fluid, &mut trajectory);
+    while fluid.time() < end_time * (1.0 - 1e-12) {
+        fluid.step()?;
+        let (z, w) = record(&fluid, &mut trajectory);
+        if -w > u_max {
+            u_max = -w;
+            time_u_max = fluid.time();
+        }
+        min_gap = min_gap.min(z - radius);
+        progress(fluid.time(), z);
+    }
+    let final_gap = trajectory.z.last().copied().unwrap_or(centre[2]) - radius;
+    Ok(SettlingReport {
+        u_max,
+        time_u_max,
+        re_max: case.fluid_density * u_max * d / case.viscosity,
+        st_max: case.density * u_max * d / (9.0 * case.viscosity),
+        final_gap,
+        min_gap,
+        trajectory,
+        d_over_dx: case.d_over_dx,
+        density_ratio: case.density / case.fluid_density,
+        box_size: lengths,
+        end_time: fluid.time(),
+        contacts: case.contacts.mode.name(),
+        diffusion,
+        cells,
+        steps: fluid.steps(),
+        wall_s: start.elapsed().as_secs_f64(),
+    })
+}

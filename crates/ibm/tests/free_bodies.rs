@@ -1,0 +1,253 @@
+//! Free bodies (`Motion::Free`) driven by the fluid, gravity and contacts: their inputs,
+//! the stability of the coupling at density ratios near 1, and the symmetry and momentum
+//! balance of collisions. The spin in Couette flow is the validation case
+//! `free-rotation-couette`, the settling sphere `ten-cate-quick`; momentum conservation of
+//! the fluid–body exchange is a unit test of `immersed::motion`.
+
+use ibm::body::{Body, Motion, Shape};
+use ibm::immersed::contacts::ContactParams;
+use ibm::immersed::{ForcingParams, ImmersedBoundaries};
+use ibm::{Axis, BoundaryConditions, Fluid, FluidParams, Grid, TimeStepControl, VelocityBc};
+
+fn sphere(centre: [f64; 3], motion: Motion) -> Body {
+    Body::fixed(Shape::Sphere { radius: 0.5 }, centre).with_motion(motion)
+}
+
+/// A free body needs a finite positive density; a held degree of freedom no velocity.
+#[test]
+fn free_bodies_are_checked() {
+    let grid = Grid::new([32; 3], 0.25).unwrap();
+    let held = |fixed_position, fixed_rotation| Motion::Free {
+        density: 1.0,
+        fixed_position,
+        fixed_rotation,
+    };
+    let c = [4.0; 3];
+    for (b, key) in [
+        (sphere(c, Motion::free(-1.0)), "density"),
+        (sphere(c, Motion::free(f64::NAN)), "density"),
+        (
+            sphere(c, held(true, false)).with_velocity([1.0, 0.0, 0.0]),
+            "velocity",
+        ),
+        (
+            sphere(c, held(false, true)).with_angular_velocity([0.0, 0.0, 1.0]),
+            "angular_velocity",
+        ),
+    ] {
+        let e = ImmersedBoundaries::new(&grid, vec![b], ForcingParams::default())
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains(key), "{e}");
+    }
+    // Free translation at a given initial velocity is accepted.
+    let moving = sphere(c, Motion::free(2.0)).with_velocity([1.0, 0.0, 0.0]);
+    assert!(ImmersedBoundaries::new(&grid, vec![moving], ForcingParams::default()).is_ok());
+}
+
+/// D/h 6 in a periodic box of 16 cells (2.7 D), ν = 0.05 (Re = U D/ν = 20 at U = 1).
+fn periodic_flow(bodies: Vec<Body>, gravity: [f64; 3], contacts: Option<ContactParams>) -> Fluid {
+    let h = 1.0 / 6.0;
+    let grid = Grid::new([16, 16, 16], h)
+        .unwrap()
+        .with_ghost_layers(2)
+        .unwrap();
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: 0.05,
+        gravity,
+        time_step: TimeStepControl::Fixed(0.02),
+        ..Default::default()
+    };
+    let mut fluid = Fluid::new(grid.clone(), BoundaryConditions::periodic(), params).unwrap();
+    let mut immersed = ImmersedBoundaries::new(&grid, bodies, ForcingParams::default()).unwrap();
+    if let Some(c) = contacts {
+        immersed = immersed.with_contacts(c).unwrap();
+    }
+    fluid.set_immersed(immersed).unwrap();
+    fluid
+}
+
+/// A sphere at rest in a uniform stream at density ratios 1.0 and 1.5 (the coupling's
+/// hard cases: Uhlmann's rigid-fluid approximation is unstable below 1.2) is carried
+/// along without the step-to-step oscillation of an unstable explicit coupling (its
+/// acceleration changes sign in fewer than 5 % of the steps) and its slip against the
+/// final common velocity (from the conserved total momentum) falls below 5 % of its
+/// start within 8 particle relaxation times τ_p = (ρ_p + ρ_f/2) D²/(18μ).
+#[test]
+fn a_sphere_is_carried_by_a_stream_stably_at_density_ratios_near_one() {
+    for ratio in [1.0, 1.5] {
+        let mut fluid = periodic_flow(
+            vec![sphere([1.3, 1.3, 1.3], Motion::free(ratio))],
+            [0.0; 3],
+            None,
+        );
+        fluid.set_velocity(|a, _| if a == Axis::X { 1.0 } else { 0.0 });
+        let grid = fluid.grid().clone();
+        let volume_box: f64 = grid.lengths().iter().product();
+        let body_volume = fluid.immersed().unwrap().bodies()[0].volume(grid.h);
+        // Uniform fluid momentum (the fluid inside the sphere included, as the forcing sees
+        // it) plus the sphere at rest: the common final velocity shares it with the solid.
+        let common = volume_box / (volume_box - body_volume + ratio * body_volume);
+        let tau = (ratio + 0.5) / (18.0 * 0.05);
+        let speed = |f: &Fluid| f.immersed().unwrap().bodies()[0].velocity[0];
+        let mut history = vec![speed(&fluid)];
+        while fluid.time() < 8.0 * tau {
+            fluid.step().unwrap();
+            history.push(speed(&fluid));
+        }
+        let accelerations: Vec<f64> = history.windows(2).map(|w| w[1] - w[0]).collect();
+        let reversals = accelerations
+            .windows(2)
+            .filter(|w| w[0] * w[1] < 0.0)
+            .count();
+        assert!(
+            reversals * 20 < accelerations.len(),
+            "ratio {ratio}: the acceleration changed sign {reversals} times in {} steps",
+            accelerations.len()
+        );
+        let slip = |v: f64| (common - v).abs();
+        let (start, end) = (slip(history[0]), slip(*history.last().unwrap()));
+        assert!(end < 0.05 * start, "ratio {ratio}: slip {end} of {start}");
+    }
+}
+
+/// Two discs (2-D, their markers mirror-symmetric) driven head-on at equal speeds across
+/// the mid-plane of a periodic box collide through a stretched contact and rebound: the
+/// mirror symmetry holds — loads, velocities and positions equal and opposite to 1e-10
+/// of their size.
+#[test]
+fn a_head_on_collision_is_symmetric() {
+    let h = 0.1;
+    let grid = Grid::new([32, 16, 1], h)
+        .unwrap()
+        .with_ghost_layers(2)
+        .unwrap();
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: 0.05,
+        time_step: TimeStepControl::Fixed(0.01),
+        ..Default::default()
+    };
+    let mut fluid = Fluid::new(grid.clone(), BoundaryConditions::periodic(), params).unwrap();
+    let l = grid.lengths()[0];
+    let (gap, speed) = (0.04, 1.0);
+    let x = [0.5 * l - 0.5 - 0.5 * gap, 0.5 * l + 0.5 + 0.5 * gap];
+    let disc = |x: f64, v: f64| {
+        Body::fixed(Shape::Cylinder { radius: 0.5 }, [x, 0.8, 0.5 * h])
+            .with_motion(Motion::free(4.0))
+            .with_velocity([v, 0.0, 0.0])
+    };
+    let immersed = ImmersedBoundaries::new(
+        &grid,
+        vec![disc(x[0], speed), disc(x[1], -speed)],
+        ForcingParams::default(),
+    )
+    .unwrap()
+    .with_contacts(ContactParams::default())
+    .unwrap();
+    // An even number of markers (30 at R_L/h = 4.7): the set is its own mirror image.
+    assert_eq!(immersed.markers()[0].offsets.len() % 2, 0);
+    fluid.set_immersed(immersed).unwrap();
+    let mut touched = false;
+    for _ in 0..60 {
+        fluid.step().unwrap();
+        let ib = fluid.immersed().unwrap();
+        let (a, b) = (ib.bodies()[0], ib.bodies()[1]);
+        let (fa, fb) = (ib.loads()[0].force, ib.loads()[1].force);
+        let scale = fa[0].abs().max(1e-3);
+        assert!(
+            (fa[0] + fb[0]).abs() < 1e-10 * scale,
+            "forces {fa:?} {fb:?}"
+        );
+        assert!(
+            (fa[1] - fb[1]).abs() < 1e-10 * scale,
+            "forces {fa:?} {fb:?}"
+        );
+        assert!(
+            (a.velocity[0] + b.velocity[0]).abs() < 1e-10 * speed,
+            "{a:?} {b:?}"
+        );
+        assert!((a.centre[0] + b.centre[0] - l).abs() < 1e-10 * l);
+        touched |= b.centre[0] - a.centre[0] < 1.0;
+    }
+    let ib = fluid.immersed().unwrap();
+    assert!(touched, "the discs never touched");
+    assert!(
+        ib.bodies()[0].velocity[0] < 0.0,
+        "no rebound: {:?}",
+        ib.bodies()[0]
+    );
+}
+
+/// The same collision in the middle of the box and across its periodic x faces (every
+/// body shifted by half the box, a whole number of cells) gives the same relative
+/// motion: minimum-image contacts and wrapped stencils.
+#[test]
+fn a_collision_across_a_periodic_face_equals_one_in_the_middle() {
+    let l = 16.0 / 6.0;
+    let run = |shift: f64| {
+        let x = [0.5 * l - 0.55, 0.5 * l + 0.55].map(|x: f64| (x + shift).rem_euclid(l));
+        let bodies = vec![
+            sphere([x[0], 1.3, 1.4], Motion::free(3.0)).with_velocity([0.5, 0.05, 0.0]),
+            sphere([x[1], 1.35, 1.4], Motion::free(3.0)).with_velocity([-0.5, 0.0, 0.0]),
+        ];
+        let mut fluid = periodic_flow(bodies, [0.0; 3], Some(ContactParams::default()));
+        for _ in 0..40 {
+            fluid.step().unwrap();
+        }
+        fluid.immersed().unwrap().bodies().to_vec()
+    };
+    let (middle, across) = (run(0.0), run(0.5 * l));
+    for (m, a) in middle.iter().zip(&across) {
+        for k in 0..3 {
+            assert!((m.velocity[k] - a.velocity[k]).abs() < 1e-9, "{m:?}\n{a:?}");
+            assert!((m.angular_velocity[k] - a.angular_velocity[k]).abs() < 1e-9);
+        }
+        let mut dx = (a.centre[0] - m.centre[0] - 0.5 * l).rem_euclid(l);
+        dx = dx.min(l - dx);
+        assert!(dx < 1e-9, "{m:?}\n{a:?}");
+    }
+    assert!(middle[0].velocity[0] < 0.0, "no rebound: {:?}", middle[0]);
+}
+
+/// A heavy sphere released touching the floor of a closed box (gap 0) rests on it: the
+/// stretched contact carries its buoyant weight with an overlap below a tenth of a cell,
+/// and nothing blows up.
+#[test]
+fn a_sphere_released_on_the_floor_rests_there() {
+    let h = 1.0 / 8.0;
+    let grid = Grid::new([24, 24, 24], h)
+        .unwrap()
+        .with_ghost_layers(2)
+        .unwrap();
+    let walls = Axis::ALL
+        .into_iter()
+        .fold(BoundaryConditions::periodic(), |b, a| {
+            b.with_both(a, VelocityBc::no_slip())
+        });
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: 0.1,
+        gravity: [0.0, 0.0, -1.0],
+        ..Default::default()
+    };
+    let mut fluid = Fluid::new(grid.clone(), walls, params).unwrap();
+    let body = sphere([1.5, 1.5, 0.5], Motion::free(1.5));
+    fluid
+        .set_immersed(
+            ImmersedBoundaries::new(&grid, vec![body], ForcingParams::default())
+                .unwrap()
+                .with_contacts(ContactParams::default())
+                .unwrap(),
+        )
+        .unwrap();
+    while fluid.time() < 3.0 {
+        fluid.step().unwrap();
+    }
+    let b = fluid.immersed().unwrap().bodies()[0];
+    let gap = b.centre[2] - 0.5;
+    assert!(gap < 0.0 && gap > -0.1 * h * 1.01, "gap {gap} (h = {h})");
+    assert!(b.velocity.iter().all(|v| v.abs() < 1e-3), "{b:?}");
+}

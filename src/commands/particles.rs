@@ -1,0 +1,135 @@
+//! Free, colliding particles in a resolved flow: a sphere settling onto the floor of a
+//! closed box (`settling`).
+
+use super::{emit, CliResult};
+use clap::Subcommand;
+
+#[derive(Subcommand)]
+pub enum ParticleCommand {
+    /// One sphere released from rest with its bottom --gap above the floor of a closed
+    /// no-slip box (gravity −z, the sphere on the box axis), settling onto the floor
+    /// (ten Cate et al. 2002). SI units. The trajectory (t, z of the centre above the
+    /// floor, w) has one sample per step.
+    Settling {
+        /// Sphere diameter D (m).
+        #[arg(long)]
+        diameter: f64,
+        /// Sphere density ρ_p (kg/m³).
+        #[arg(long)]
+        density: f64,
+        /// Fluid density ρ_f (kg/m³).
+        #[arg(long)]
+        fluid_density: f64,
+        /// Dynamic viscosity μ (Pa s).
+        #[arg(long)]
+        viscosity: f64,
+        /// Box extents LX,LY,LZ (m), z vertical (rounded to whole cells).
+        #[arg(long, value_delimiter = ',')]
+        r#box: Vec<f64>,
+        /// Gap between the sphere's bottom and the floor at release (m).
+        #[arg(long)]
+        gap: f64,
+        /// Cells per diameter.
+        #[arg(long, default_value_t = 16.0)]
+        d_over_dx: f64,
+        /// Simulated time (s); default twice the time to fall the gap at the estimated
+        /// (Schiller–Naumann) terminal speed.
+        #[arg(long)]
+        end_time: Option<f64>,
+        /// Crank–Nicolson Fourier number νΔt/h² (default 1); 0 for explicit diffusion at
+        /// its stability limit.
+        #[arg(long, default_value_t = 1.0)]
+        fourier: f64,
+        /// Contact mode with the floor: stretched (over 8 fluid steps, Costa et al. 2015)
+        /// or real (Hertz–Mindlin, E = 1e7 Pa, resolved by sub-steps).
+        #[arg(long, value_enum, default_value = "stretched")]
+        collision: CollisionArg,
+        /// Dry restitution coefficient of the contact.
+        #[arg(long, default_value_t = 0.97)]
+        restitution_dry: f64,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum CollisionArg {
+    Real,
+    Stretched,
+}
+
+impl CollisionArg {
+    fn mode(self) -> ibm::immersed::contacts::ContactMode {
+        use ibm::immersed::contacts::{ContactMode, DEFAULT_CONTACT_STEPS};
+        match self {
+            CollisionArg::Real => ContactMode::Real,
+            CollisionArg::Stretched => ContactMode::Stretched {
+                contact_steps: DEFAULT_CONTACT_STEPS,
+            },
+        }
+    }
+}
+
+pub fn run(command: ParticleCommand) -> CliResult {
+    match command {
+        ParticleCommand::Settling {
+            diameter,
+            density,
+            fluid_density,
+            viscosity,
+            r#box,
+            gap,
+            d_over_dx,
+            end_time,
+            fourier,
+            collision,
+            restitution_dry,
+            json,
+        } => {
+            use ibm::arrays::ViscousStepping;
+            use ibm::immersed::contacts::ContactParams;
+            let defaults = ContactParams::default();
+            let box_size: [f64; 3] = r#box.as_slice().try_into().map_err(|_| {
+                ibm::error::invalid("box", format!("{:?}", r#box), "three extents LX,LY,LZ (m)")
+            })?;
+            let case = ibm::particles::SettlingCase {
+                diameter,
+                density,
+                fluid_density,
+                viscosity,
+                box_size,
+                gap,
+                d_over_dx,
+                end_time,
+                stepping: if fourier == 0.0 {
+                    ViscousStepping::Explicit
+                } else {
+                    ViscousStepping::CrankNicolson { fourier }
+                },
+                contacts: ContactParams {
+                    mode: collision.mode(),
+                    material: dem::Material {
+                        restitution: restitution_dry,
+                        ..defaults.material
+                    },
+                    ..defaults
+                },
+                ..ibm::particles::SettlingCase::ten_cate(fluid_density, viscosity, d_over_dx)
+            };
+            let mut next = 0.0;
+            let r = ibm::particles::settling(&case, |t, z| {
+                if t >= next {
+                    eprintln!("t = {t:.4} s, centre {z:.5} m above the floor");
+                    next = t + 0.1;
+                }
+            })?;
+            emit(json, &r, |r| {
+                format!(
+                    "settling sphere D/h = {}: u_max = {:.5} m/s at t = {:.3} s (Re {:.2}, St {:.2}), final gap {:.3e} m, min gap {:.3e} m ({} steps, {:.1} s)",
+                    r.d_over_dx, r.u_max, r.time_u_max, r.re_max, r.st_max, r.final_gap, r.min_gap, r.steps, r.wall_s
+                )
+            })?;
+        }
+    }
+    Ok(())
+}
