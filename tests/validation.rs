@@ -67,6 +67,7 @@ quick_cases! {
     wall_parallel_translation => "wall-parallel-translation",
     wall_lift_sign => "wall-lift-sign",
     ten_cate_quick => "ten-cate-quick",
+    wet_bounce_quick => "wet-bounce-quick",
     hertz_impact => "hertz-impact",
     restitution => "restitution",
     oblique_impact => "oblique-impact",

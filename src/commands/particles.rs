@@ -1,5 +1,5 @@
 //! Free, colliding particles in a resolved flow: a sphere settling onto the floor of a
-//! closed box (`settling`).
+//! closed box (`settling`) and a sphere bouncing off a wall (`bounce`).
 
 use super::{emit, CliResult};
 use clap::Subcommand;
@@ -50,6 +50,63 @@ pub enum ParticleCommand {
         #[arg(long)]
         json: bool,
     },
+    /// A sphere driven at constant speed U towards a no-slip wall, released 1 D before
+    /// contact, colliding and rebounding (no gravity; box 6 × 6 D periodic across, walls 8 D
+    /// apart). e_eff = largest rebound speed / U, St = ρ_p U D/(9μ). SI units.
+    Bounce {
+        /// Sphere diameter D (m).
+        #[arg(long)]
+        diameter: f64,
+        /// Sphere density ρ_p (kg/m³).
+        #[arg(long)]
+        density: f64,
+        /// Fluid density ρ_f (kg/m³).
+        #[arg(long)]
+        fluid_density: f64,
+        /// Dynamic viscosity μ (Pa s).
+        #[arg(long)]
+        viscosity: f64,
+        /// Driving speed U (m/s).
+        #[arg(long)]
+        speed: f64,
+        /// Cells per diameter.
+        #[arg(long, default_value_t = 16.0)]
+        d_over_dx: f64,
+        /// Dry restitution coefficient.
+        #[arg(long, default_value_t = 0.97)]
+        restitution_dry: f64,
+        /// Normal lubrication below the resolved gap (Costa et al. 2015).
+        #[arg(long, value_enum, default_value = "on")]
+        lubrication: Switch,
+        #[arg(long, value_enum, default_value = "stretched")]
+        collision: CollisionArg,
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Switch {
+    On,
+    Off,
+}
+
+/// The contact parameters of the options: mode, dry restitution, lubrication.
+fn contacts(
+    collision: CollisionArg,
+    restitution_dry: f64,
+    lubrication: bool,
+) -> ibm::immersed::contacts::ContactParams {
+    let defaults = ibm::immersed::contacts::ContactParams::default();
+    ibm::immersed::contacts::ContactParams {
+        mode: collision.mode(),
+        material: dem::Material {
+            restitution: restitution_dry,
+            ..defaults.material
+        },
+        lubrication,
+        ..defaults
+    }
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -87,8 +144,6 @@ pub fn run(command: ParticleCommand) -> CliResult {
             json,
         } => {
             use ibm::arrays::ViscousStepping;
-            use ibm::immersed::contacts::ContactParams;
-            let defaults = ContactParams::default();
             let box_size: [f64; 3] = r#box.as_slice().try_into().map_err(|_| {
                 ibm::error::invalid("box", format!("{:?}", r#box), "three extents LX,LY,LZ (m)")
             })?;
@@ -106,14 +161,7 @@ pub fn run(command: ParticleCommand) -> CliResult {
                 } else {
                     ViscousStepping::CrankNicolson { fourier }
                 },
-                contacts: ContactParams {
-                    mode: collision.mode(),
-                    material: dem::Material {
-                        restitution: restitution_dry,
-                        ..defaults.material
-                    },
-                    ..defaults
-                },
+                contacts: contacts(collision, restitution_dry, true),
                 ..ibm::particles::SettlingCase::ten_cate(fluid_density, viscosity, d_over_dx)
             };
             let mut next = 0.0;
@@ -127,6 +175,42 @@ pub fn run(command: ParticleCommand) -> CliResult {
                 format!(
                     "settling sphere D/h = {}: u_max = {:.5} m/s at t = {:.3} s (Re {:.2}, St {:.2}), final gap {:.3e} m, min gap {:.3e} m ({} steps, {:.1} s)",
                     r.d_over_dx, r.u_max, r.time_u_max, r.re_max, r.st_max, r.final_gap, r.min_gap, r.steps, r.wall_s
+                )
+            })?;
+        }
+        ParticleCommand::Bounce {
+            diameter,
+            density,
+            fluid_density,
+            viscosity,
+            speed,
+            d_over_dx,
+            restitution_dry,
+            lubrication,
+            collision,
+            json,
+        } => {
+            let case = ibm::particles::BounceCase {
+                diameter,
+                density,
+                fluid_density,
+                viscosity,
+                speed,
+                d_over_dx,
+                contacts: contacts(collision, restitution_dry, lubrication == Switch::On),
+                cfl: 0.5,
+            };
+            let mut next = 0.0;
+            let r = ibm::particles::bounce(&case, |t, gap| {
+                if t >= next {
+                    eprintln!("t = {t:.4e} s, gap {gap:.4} D");
+                    next = t + 0.25 * diameter / speed;
+                }
+            })?;
+            emit(json, &r, |r| {
+                format!(
+                    "bounce St = {:.1}, Re = {:.1}, D/h = {}: e_eff = {:.3} (e_dry {}), rebound up to {:.3} D, min gap {:.2e} D ({} steps, {:.1} s)",
+                    r.st, r.re, r.d_over_dx, r.e_eff, r.e_dry, r.max_rebound_gap, r.min_gap, r.steps, r.wall_s
                 )
             })?;
         }

@@ -1,9 +1,11 @@
 //! Free and colliding particles: a sphere settling onto the floor of a closed box against
-//! ten Cate et al. (2002). Reference: `validation/free_particles.toml`.
+//! ten Cate et al. (2002), and a sphere bouncing off a wall against the wet-restitution
+//! fit of Legendre et al. (2006). Reference: `validation/free_particles.toml`.
 
 use super::{Case, Criterion, Result, Row, Tier};
 use closures::reference::{value, values, File};
-use ibm::particles::{settling, SettlingCase, SettlingReport};
+use ibm::immersed::contacts::ContactParams;
+use ibm::particles::{bounce, settling, BounceCase, BounceReport, SettlingCase, SettlingReport};
 
 pub fn cases() -> Vec<Case> {
     vec![
@@ -18,6 +20,18 @@ pub fn cases() -> Vec<Case> {
             tier: Tier::Full,
             description: "ten Cate E1 and E2 at D/h 16: u_max against the experiment (issue 12: within 3 %); E2 at D/h 8, 12, 16 for speed against error",
             run: ten_cate_full,
+        },
+        Case {
+            name: "wet-bounce-quick",
+            tier: Tier::Quick,
+            description: "sphere driven at a wall and released 1 D before contact, St 100 (Biegert et al.), D/h 8 and 12, stretched contacts with lubrication: e/e_dry against exp(−35/St) at the impact speed",
+            run: wet_bounce_quick,
+        },
+        Case {
+            name: "wet-bounce",
+            tier: Tier::Full,
+            description: "wet restitution at St 10, 30, 100, 192, 742, D/h 16, against exp(−35/St) within ±0.1 (issue 12); St 30 without lubrication",
+            run: wet_bounce_full,
         },
     ]
 }
@@ -100,8 +114,9 @@ fn ten_cate_quick() -> Result<Vec<Row>> {
 fn ten_cate_full() -> Result<Vec<Row>> {
     let tolerance = value(File::FreeParticles, "ten_cate.tolerance")?;
     let mut rows = Vec::new();
+    let end_time = |case: &str| value(File::FreeParticles, &format!("ten_cate.{case}.end_time"));
     for case in ["e1", "e2"] {
-        let (r, reference) = ten_cate(case, 16.0, None)?;
+        let (r, reference) = ten_cate(case, 16.0, Some(end_time(case)?))?;
         rows.push(row(
             format!("u_max (m/s), {}, D/h 16", case.to_uppercase()),
             &r,
@@ -110,7 +125,7 @@ fn ten_cate_full() -> Result<Vec<Row>> {
         ));
     }
     for d in [8.0, 12.0] {
-        let (r, reference) = ten_cate("e2", d, None)?;
+        let (r, reference) = ten_cate("e2", d, Some(end_time("e2")?))?;
         rows.push(row(
             format!("u_max (m/s), E2, D/h {d} (speed against error)"),
             &r,
@@ -118,5 +133,115 @@ fn ten_cate_full() -> Result<Vec<Row>> {
             Criterion::recorded(Some(reference)),
         ));
     }
+    Ok(rows)
+}
+
+const LEGENDRE: &str = "Legendre et al. (2006) fit exp(−35/St) to Gondret et al. (2002)";
+
+/// The bounce case `case` (`st100`, ...) at D/h `d`, lubrication on or off.
+fn wet_bounce(case: &str, d: f64, lubrication: bool) -> Result<BounceReport> {
+    let key = |k: &str| format!("wet_bounce.{case}.{k}");
+    let get = |k: &str| value(File::FreeParticles, &key(k));
+    let defaults = ContactParams::default();
+    let setup = BounceCase {
+        diameter: get("diameter")?,
+        density: get("density")?,
+        fluid_density: get("fluid_density")?,
+        viscosity: get("viscosity")?,
+        speed: get("speed")?,
+        d_over_dx: d,
+        contacts: ContactParams {
+            material: dem::Material {
+                restitution: value(File::FreeParticles, "wet_bounce.e_dry")?,
+                ..defaults.material
+            },
+            lubrication,
+            ..defaults
+        },
+        cfl: 0.5,
+    };
+    Ok(bounce(&setup, |_, _| {})?)
+}
+
+/// (e/e_dry measured, the fit's value at the measured impact St).
+fn against_fit(r: &BounceReport) -> Result<(f64, f64)> {
+    let constant = value(File::FreeParticles, "wet_bounce.fit_constant")?;
+    let fit = r.st_impact.map_or(0.0, |st| (-constant / st).exp());
+    Ok((r.e_impact / r.e_dry, fit))
+}
+
+fn bounce_row(label: String, r: &BounceReport, value: f64, criterion: Criterion) -> Row {
+    Row::new(label, value, criterion, LEGENDRE)
+        .resolution(format!(
+            "D/h {}, {} steps, {} contacts, lubrication {}",
+            r.d_over_dx,
+            r.steps,
+            r.contacts,
+            if r.lubrication { "on" } else { "off" }
+        ))
+        .cells(r.cells.iter().product())
+        .wall_s(r.wall_s)
+}
+
+fn wet_bounce_quick() -> Result<Vec<Row>> {
+    let grids = values(File::FreeParticles, "wet_bounce_quick.d_over_dx")?;
+    let tolerance = value(File::FreeParticles, "wet_bounce.tolerance")?;
+    let coarse = wet_bounce("st100", grids[0], true)?;
+    let fine = wet_bounce("st100", grids[1], true)?;
+    let (e_coarse, fit_coarse) = against_fit(&coarse)?;
+    let (e_fine, fit_fine) = against_fit(&fine)?;
+    let st = |r: &BounceReport| r.st_impact.unwrap_or(0.0);
+    Ok(vec![
+        bounce_row(
+            format!("e/e_dry at St_i {:.0}, D/h {} (recorded)", st(&coarse), grids[0]),
+            &coarse,
+            e_coarse,
+            Criterion::recorded(Some(fit_coarse)),
+        ),
+        bounce_row(
+            format!("e/e_dry at St_i {:.0}, D/h {}", st(&fine), grids[1]),
+            &fine,
+            e_fine,
+            Criterion::absolute(fit_fine, tolerance),
+        ),
+        bounce_row(
+            format!(
+                "distance from the fit, D/h {} (at most D/h {}'s {:.3})",
+                grids[1],
+                grids[0],
+                (e_coarse - fit_coarse).abs()
+            ),
+            &fine,
+            (e_fine - fit_fine).abs(),
+            Criterion::at_most((e_coarse - fit_coarse).abs()),
+        ),
+    ])
+}
+
+fn wet_bounce_full() -> Result<Vec<Row>> {
+    let tolerance = value(File::FreeParticles, "wet_bounce.tolerance")?;
+    let mut rows = Vec::new();
+    for case in ["st10", "st30", "st100", "st192", "st742"] {
+        let r = wet_bounce(case, 16.0, true)?;
+        let (e, fit) = against_fit(&r)?;
+        let st = r.st_impact.unwrap_or(0.0);
+        rows.push(bounce_row(
+            format!("e/e_dry, case {case}, St_i {st:.0}"),
+            &r,
+            e,
+            Criterion::absolute(fit, tolerance),
+        ));
+    }
+    let off = wet_bounce("st30", 16.0, false)?;
+    let (e, fit) = against_fit(&off)?;
+    rows.push(bounce_row(
+        format!(
+            "e/e_dry, case st30 without lubrication, St_i {:.0} (recorded)",
+            off.st_impact.unwrap_or(0.0)
+        ),
+        &off,
+        e,
+        Criterion::recorded(Some(fit)),
+    ));
     Ok(rows)
 }

@@ -10,6 +10,7 @@ use crate::contact::{ContactGeometry, ContactModel};
 use crate::error::{positive, Error, Result};
 use crate::heat::{self, ConductionModel};
 use crate::hertz;
+use crate::lubrication::Lubrication;
 use crate::material::{effective_mass, effective_radius, Material, PairMaterial};
 use crate::neighbour::{separation, Neighbour, NeighbourList, Periodicity};
 use crate::wall::Wall;
@@ -66,6 +67,8 @@ pub struct DemParams {
     pub periodic: Periodicity,
     pub gravity: [f64; 3],
     pub conduction: Option<ConductionModel>,
+    /// Normal lubrication below the resolved gap (particles in a viscous fluid).
+    pub lubrication: Option<Lubrication>,
 }
 
 impl Default for DemParams {
@@ -78,6 +81,7 @@ impl Default for DemParams {
             periodic: [None; 3],
             gravity: [0.0; 3],
             conduction: None,
+            lubrication: None,
         }
     }
 }
@@ -199,6 +203,9 @@ impl DemSystem {
         }
         if params.skin != 0.0 {
             positive("skin", params.skin)?;
+        }
+        if let Some(l) = &params.lubrication {
+            l.validate()?;
         }
         for (k, l) in params.periodic.iter().enumerate() {
             if let Some(l) = l {
@@ -368,6 +375,17 @@ impl DemSystem {
         self.time_scale
     }
 
+    /// The shortest relaxation time of the saturated lubrication correction over the
+    /// particles (s; infinite without lubrication): an explicit step must stay below it.
+    pub fn lubrication_time_scale(&self) -> f64 {
+        self.params.lubrication.map_or(f64::INFINITY, |l| {
+            let p = &self.particles;
+            (0..p.len())
+                .map(|i| l.relaxation_time(p.mass[i], p.radius[i]))
+                .fold(f64::INFINITY, f64::min)
+        })
+    }
+
     pub fn time_step(&self) -> f64 {
         self.dt
     }
@@ -505,6 +523,19 @@ impl DemSystem {
                     .iter()
                     .cloned()
                     .fold(f64::INFINITY, f64::min);
+        }
+        if let Some(l) = &self.params.lubrication {
+            let largest = self.particles.radius.iter().cloned().fold(0.0, f64::max);
+            if l.range_pair * largest > self.params.skin {
+                return Err(Error::InvalidParameter {
+                    name: "skin",
+                    value: self.params.skin,
+                    allowed: format!(
+                        ">= the lubrication range of the largest pair, {:.3e} m",
+                        l.range_pair * largest
+                    ),
+                });
+            }
         }
         self.wall_state = vec![ContactState::default(); n * self.walls.len()];
         self.force = vec![[0.0; 3]; n];
@@ -757,6 +788,14 @@ impl ForceContext<'_> {
                 let d = separation(p.position[i], p.position[j], &self.params.periodic);
                 let r2 = dot(d, d);
                 let touch = p.radius[i] + p.radius[j];
+                if let Some(lub) = &self.params.lubrication {
+                    let r = r2.sqrt();
+                    let n = scale(1.0 / r, d);
+                    let approach = -dot(axpy(-1.0, p.velocity[j], p.velocity[i]), n);
+                    let r_star = effective_radius(p.radius[i], p.radius[j]);
+                    let f = lub.pair_force(r - touch, r_star, approach);
+                    *fi = axpy(f, n, *fi);
+                }
                 if r2 >= touch * touch && !e.state.in_contact && !self.gap_conduction() {
                     continue;
                 }
@@ -800,6 +839,11 @@ impl ForceContext<'_> {
                     radius: f64::INFINITY,
                     temperature: wall.temperature,
                 };
+                if let Some(lub) = &self.params.lubrication {
+                    let approach = -dot(axpy(-1.0, wall.velocity, p.velocity[i]), wall.normal);
+                    let f = lub.wall_force(dist - p.radius[i], p.radius[i], approach);
+                    *fi = axpy(f, wall.normal, *fi);
+                }
                 let pair = &self.pairs[mi * self.materials.len() + wall.material];
                 let state = &mut walls[k * nw + w];
                 if let Some(out) = self.wall_contact(

@@ -35,12 +35,26 @@ pub enum Motion {
     /// reaction and the change of the fluid's momentum inside the body (Breugem 2012,
     /// eqs. 13–14), which keeps density ratios near 1 stable (see `immersed::motion`).
     /// `density` of the body (kg/m³); `fixed_position` holds the centre (free rotation
-    /// only, a sphere spinning freely in a shear flow), `fixed_rotation` the spin.
+    /// only, a sphere spinning freely in a shear flow), `fixed_rotation` the spin;
+    /// `release`: until then the body keeps its initial velocity and spin (driven towards
+    /// a wall, say).
     Free {
         density: f64,
         fixed_position: bool,
         fixed_rotation: bool,
+        release: Release,
     },
+}
+
+/// When a free body starts to follow its loads.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Release {
+    #[default]
+    Immediately,
+    /// At this time (s).
+    AtTime(f64),
+    /// When its surface comes within this gap (m) of a no-slip face of the box.
+    AtWallGap(f64),
 }
 
 impl Motion {
@@ -50,6 +64,7 @@ impl Motion {
             density,
             fixed_position: false,
             fixed_rotation: false,
+            release: Release::Immediately,
         }
     }
 
@@ -59,7 +74,37 @@ impl Motion {
             density,
             fixed_position: true,
             fixed_rotation: false,
+            release: Release::Immediately,
         }
+    }
+
+    /// The same free motion released at `release`; a prescribed motion is unchanged.
+    pub fn released(self, release: Release) -> Self {
+        match self {
+            Motion::Free {
+                density,
+                fixed_position,
+                fixed_rotation,
+                ..
+            } => Motion::Free {
+                density,
+                fixed_position,
+                fixed_rotation,
+                release,
+            },
+            Motion::Prescribed => self,
+        }
+    }
+
+    /// Free and released: the loads drive it.
+    pub fn is_driven(&self) -> bool {
+        matches!(
+            self,
+            Motion::Free {
+                release: Release::Immediately,
+                ..
+            }
+        )
     }
 
     pub fn is_free(&self) -> bool {

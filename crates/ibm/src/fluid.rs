@@ -19,7 +19,7 @@ use crate::error::{invalid, Error, Result};
 use crate::field::Field;
 use crate::forcing::{MeanFlowControl, MeanFlowState};
 use crate::grid::{Axis, Grid, Location, Side};
-use crate::immersed::ImmersedBoundaries;
+use crate::immersed::{FluidProperties, ImmersedBoundaries, Stage};
 use crate::ops::{self, ExplicitTerms, PredictorConstants, PredictorWeights};
 use crate::poisson::{self, Operator, PoissonBackend, PoissonSolver, Problem, SpectralSolver};
 use rayon::prelude::*;
@@ -615,10 +615,16 @@ impl Fluid {
         if let Some(ib) = &mut self.immersed {
             ib.advance_free_bodies(
                 &self.velocity,
-                stage_dt,
-                dt,
-                self.params.density,
-                self.params.gravity,
+                &Stage {
+                    length: stage_dt,
+                    dt,
+                    end: stage_end,
+                },
+                &FluidProperties {
+                    density: self.params.density,
+                    viscosity: self.params.viscosity,
+                    gravity: self.params.gravity,
+                },
             )?;
         }
         self.fill_ghosts();

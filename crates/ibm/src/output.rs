@@ -1,12 +1,14 @@
-//! Files a run writes: checkpoints (exact restart), legacy-VTK snapshots for ParaView,
-//! and per-body load time series (CSV).
+//! Files a run writes: checkpoints (exact restart), legacy-VTK snapshots for ParaView
+//! (the flow, and the bodies as glyph points), and per-body time series (CSV: loads,
+//! centre, velocity, angular velocity).
 //!
 //! Checkpoint format (version 1): one header line of `key=value` pairs, then the raw
 //! little-endian f64 values of u, v, w and p including ghost layers, in storage order.
 //! The header carries the grid, time, step count and mean-flow controller state, and the
 //! state of every free body (`spin{b}=ωx,ωy,ωz`, `centre{b}=…`, `velocity{b}=…`, body
 //! index b; files from before free translation carry only the spin; `inside{b}`, the
-//! fluid momentum inside it that the next stage differences against) and the stretched
+//! fluid momentum inside it that the next stage differences against; `released{b}=1` once
+//! it follows its loads) and the stretched
 //! contact duration (`contact_time`, once contacts have started), which is everything a
 //! step depends on except the tangential history of contacts in progress: the RK3 scheme's first stage has ζ = 0, so no
 //! right-hand side of the previous step is needed, Δt follows from the velocity, and
@@ -98,10 +100,11 @@ impl Fluid {
                 angular_velocity,
             };
             let time = self.time;
-            self.immersed
-                .as_mut()
-                .expect("free bodies are immersed")
-                .set_kinematics(b, k, time)?;
+            let ib = self.immersed.as_mut().expect("free bodies are immersed");
+            ib.set_kinematics(b, k, time)?;
+            if c.released.contains(&b) {
+                ib.release(b);
+            }
         }
         if let (Some(t), Some(ib)) = (c.contact_time, self.immersed.as_mut()) {
             ib.set_stretched_contact_time(t);
@@ -147,6 +150,8 @@ struct Checkpoint {
     /// Free bodies' internal fluid momentum and angular momentum per unit density at the
     /// last stage, by body index.
     inside: std::collections::HashMap<usize, ([f64; 3], [f64; 3])>,
+    /// Free bodies already released (their release condition was met).
+    released: std::collections::HashSet<usize>,
     /// u, v, w, p with ghosts.
     fields: [Field; 4],
 }
@@ -245,6 +250,10 @@ fn read_checkpoint(path: &Path, grid: &Grid) -> Result<Checkpoint> {
             inside.insert(b, ([v[0], v[1], v[2]], [v[3], v[4], v[5]]));
         }
     }
+    let released = pairs
+        .keys()
+        .filter_map(|k| k.strip_prefix("released")?.parse().ok())
+        .collect();
     let contact_time = match pairs.contains_key("contact_time") {
         true => Some(number("contact_time")?),
         false => None,
@@ -267,6 +276,7 @@ fn read_checkpoint(path: &Path, grid: &Grid) -> Result<Checkpoint> {
         vectors,
         contact_time,
         inside,
+        released,
         fields,
     })
 }
@@ -303,6 +313,72 @@ pub fn write_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
             Ok(())
         })?;
         writeln!(w)?;
+        w.flush()
+    };
+    out().map_err(|e| io(path, e))
+}
+
+/// The bodies as legacy-VTK polydata: one vertex per body centre with its radius,
+/// velocity and angular velocity as point data (ParaView: Glyph filter, sphere glyph,
+/// scale by `radius`, factor 2). Written next to the flow snapshots.
+pub fn write_bodies_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
+    let bodies = fluid.immersed().map_or(&[][..], |ib| ib.bodies());
+    let file = std::fs::File::create(path).map_err(|e| io(path, e))?;
+    let mut w = BufWriter::new(file);
+    let mut out = || -> std::io::Result<()> {
+        let n = bodies.len();
+        writeln!(
+            w,
+            "# vtk DataFile Version 3.0\nibmdem bodies t={:e} step={}\nASCII\nDATASET POLYDATA\nPOINTS {n} double",
+            fluid.time(),
+            fluid.steps()
+        )?;
+        for b in bodies {
+            writeln!(w, "{:e} {:e} {:e}", b.centre[0], b.centre[1], b.centre[2])?;
+        }
+        writeln!(w, "VERTICES {n} {}", 2 * n)?;
+        for i in 0..n {
+            writeln!(w, "1 {i}")?;
+        }
+        writeln!(w, "POINT_DATA {n}\nSCALARS radius double 1\nLOOKUP_TABLE default")?;
+        for b in bodies {
+            writeln!(w, "{:e}", b.shape.radius())?;
+        }
+        for (name, get) in [
+            ("velocity", (|b: &crate::body::Body| b.velocity) as fn(&crate::body::Body) -> [f64; 3]),
+            ("angular_velocity", |b| b.angular_velocity),
+        ] {
+            writeln!(w, "VECTORS {name} double")?;
+            for b in bodies {
+                let v = get(b);
+                writeln!(w, "{:e} {:e} {:e}", v[0], v[1], v[2])?;
+            }
+        }
+        w.flush()
+    };
+    out().map_err(|e| io(path, e))
+}
+
+/// The collision log as CSV: body, partner (`body N` or the wall's face), start and end
+/// (s; empty while in contact), impact normal velocity (m/s), largest overlap (m).
+pub fn write_collisions(path: &Path, log: &crate::immersed::contacts::CollisionLog) -> Result<()> {
+    use crate::immersed::contacts::Partner;
+    let file = std::fs::File::create(path).map_err(|e| io(path, e))?;
+    let mut w = BufWriter::new(file);
+    let mut out = || -> std::io::Result<()> {
+        writeln!(w, "body,partner,start,end,impact_normal_velocity,max_overlap")?;
+        for c in &log.collisions {
+            let partner = match c.partner {
+                Partner::Body(b) => format!("body {b}"),
+                Partner::Wall(name) => name.to_string(),
+            };
+            let end = c.end.map_or(String::new(), |t| format!("{t:e}"));
+            writeln!(
+                w,
+                "{},{partner},{:e},{end},{:e},{:e}",
+                c.body, c.start, c.impact_normal_velocity, c.max_overlap
+            )?;
+        }
         w.flush()
     };
     out().map_err(|e| io(path, e))
@@ -350,7 +426,11 @@ impl LoadsWriter {
             .map_err(|e| io(path, e))?;
         let mut out = BufWriter::new(file);
         if !exists {
-            writeln!(out, "step,time,body,fx,fy,fz,tx,ty,tz").map_err(|e| io(path, e))?;
+            writeln!(
+                out,
+                "step,time,body,fx,fy,fz,tx,ty,tz,x,y,z,vx,vy,vz,wx,wy,wz"
+            )
+            .map_err(|e| io(path, e))?;
         }
         Ok(LoadsWriter {
             path: path.to_path_buf(),
@@ -363,20 +443,20 @@ impl LoadsWriter {
         let Some(ib) = fluid.immersed() else {
             return Ok(());
         };
-        for (b, l) in ib.loads().iter().enumerate() {
-            writeln!(
-                self.out,
-                "{},{:e},{b},{:e},{:e},{:e},{:e},{:e},{:e}",
-                fluid.steps(),
-                fluid.time(),
-                l.force[0],
-                l.force[1],
-                l.force[2],
-                l.torque[0],
-                l.torque[1],
-                l.torque[2]
-            )
-            .map_err(|e| io(&self.path, e))?;
+        for (b, (l, body)) in ib.loads().iter().zip(ib.bodies()).enumerate() {
+            let mut row = format!("{},{:e},{b}", fluid.steps(), fluid.time());
+            for v in [
+                l.force,
+                l.torque,
+                body.centre,
+                body.velocity,
+                body.angular_velocity,
+            ] {
+                for x in v {
+                    row.push_str(&format!(",{x:e}"));
+                }
+            }
+            writeln!(self.out, "{row}").map_err(|e| io(&self.path, e))?;
         }
         Ok(())
     }

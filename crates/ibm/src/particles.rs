@@ -244,3 +244,186 @@ pub fn settling(case: &SettlingCase, mut progress: impl FnMut(f64, f64)) -> Resu
         wall_s: start.elapsed().as_secs_f64(),
     })
 }
+
+/// A sphere driven at constant speed towards a no-slip wall, released one diameter
+/// before contact, colliding and rebounding (the wet-restitution experiments of Gondret
+/// et al. 2002 and the simulations of Biegert et al. 2017 drop the sphere under gravity
+/// instead; driven at U, the impact speed is close to U without a long settling run).
+/// The box is periodic across the approach (6 D by 6 D), with no-slip walls at the floor
+/// and 8 D above it; no gravity.
+#[derive(Clone, Copy, Debug)]
+pub struct BounceCase {
+    pub diameter: f64,
+    pub density: f64,
+    pub fluid_density: f64,
+    pub viscosity: f64,
+    /// Driving speed U (m/s) towards the floor.
+    pub speed: f64,
+    pub d_over_dx: f64,
+    pub contacts: ContactParams,
+    pub cfl: f64,
+}
+
+/// Lateral period and height of the bounce box, and the starting gap, in diameters.
+const BOUNCE_BOX: [f64; 3] = [6.0, 6.0, 8.0];
+const BOUNCE_START_GAP: f64 = 4.0;
+/// Released this many diameters before contact.
+const BOUNCE_RELEASE_GAP: f64 = 1.0;
+/// Simulated time after the impact, in D/U.
+const BOUNCE_AFTER_IMPACT: f64 = 4.0;
+/// Time after the release without contact after which a run stops, in D/U.
+const BOUNCE_NO_CONTACT: f64 = 20.0;
+
+#[derive(Clone, Debug, Serialize)]
+pub struct BounceReport {
+    /// ρ_p U D/(9μ) and ρ_f U D/μ at the driving speed.
+    pub st: f64,
+    pub re: f64,
+    pub e_dry: f64,
+    /// Largest rebound speed over U.
+    pub e_eff: f64,
+    /// Largest rebound speed over the impact speed, and ρ_p u_i D/(9μ) at the impact speed
+    /// u_i: the definitions of Gondret et al.'s experiments and Legendre et al.'s fit
+    /// e/e_dry = exp(−35/St) (0 and `null` without contact).
+    pub e_impact: f64,
+    pub st_impact: Option<f64>,
+    pub u_rebound_max: f64,
+    /// Largest gap after the impact and the least gap (per fluid step), in diameters
+    /// (negative: overlap).
+    pub max_rebound_gap: f64,
+    pub min_gap: f64,
+    /// Largest overlap in the first contact (m).
+    pub max_overlap: f64,
+    /// First time of solid contact (s) and how long it lasted (s), from the collision log
+    /// (per `dem` sub-step); `null` if the sphere never touched the wall (it stopped in the
+    /// film: e_eff is then 0) or the contact lasted past the run.
+    pub impact_time: Option<f64>,
+    pub contact_duration: Option<f64>,
+    /// Normal speed at the first overlap (m/s; 0 without contact).
+    pub impact_speed: f64,
+    pub lubrication: bool,
+    pub contacts: &'static str,
+    pub trajectory: Trajectory,
+    pub d_over_dx: f64,
+    pub cells: [usize; 3],
+    pub steps: u64,
+    pub wall_s: f64,
+}
+
+impl BounceCase {
+    fn validate(&self) -> Result<()> {
+        check_d_over_dx(self.d_over_dx)?;
+        for (name, v, unit) in [
+            ("diameter", self.diameter, "m"),
+            ("density", self.density, "kg/m³"),
+            ("fluid_density", self.fluid_density, "kg/m³"),
+            ("viscosity", self.viscosity, "Pa s"),
+            ("speed", self.speed, "m/s"),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(name, v, format!("a finite value > 0 {unit}")));
+            }
+        }
+        let re = self.fluid_density * self.speed * self.diameter / self.viscosity;
+        crate::resolution::check_re("re", re, self.d_over_dx, "D", false)?;
+        if !(self.cfl > 0.0 && self.cfl <= crate::fluid::CFL_LIMIT) {
+            return Err(invalid("cfl", self.cfl, "0 < CFL <= √3"));
+        }
+        self.contacts.validate()
+    }
+}
+
+/// Run a bounce; `progress(time, gap in diameters)` after every step.
+pub fn bounce(case: &BounceCase, mut progress: impl FnMut(f64, f64)) -> Result<BounceReport> {
+    case.validate()?;
+    let start = Instant::now();
+    let d = case.diameter;
+    let h = d / case.d_over_dx;
+    let cells = BOUNCE_BOX.map(|l| (l * case.d_over_dx).round() as usize);
+    let grid = Grid::new(cells, h)?
+        .with_ghost_layers(ForcingParams::default().kernel.ghost_layers())?;
+    let lengths = grid.lengths();
+    let bcs = BoundaryConditions::periodic().with_both(Axis::Z, VelocityBc::no_slip());
+    let (diffusion, time_step) =
+        ViscousStepping::Explicit.scheme(case.cfl, case.viscosity / case.fluid_density, h);
+    let params = FluidParams {
+        density: case.fluid_density,
+        viscosity: case.viscosity,
+        diffusion,
+        time_step,
+        ..Default::default()
+    };
+    let mut fluid = Fluid::new(grid.clone(), bcs, params)?;
+    let radius = 0.5 * d;
+    let centre = [
+        0.5 * lengths[0],
+        0.5 * lengths[1],
+        radius + BOUNCE_START_GAP * d,
+    ];
+    let motion = Motion::free(case.density)
+        .released(crate::body::Release::AtWallGap(BOUNCE_RELEASE_GAP * d));
+    let sphere = Body::fixed(Shape::Sphere { radius }, centre)
+        .with_motion(motion)
+        .with_velocity([0.0, 0.0, -case.speed]);
+    fluid.set_immersed(
+        ImmersedBoundaries::new(&grid, vec![sphere], ForcingParams::default())?
+            .with_contacts(case.contacts)?,
+    )?;
+    let mut trajectory = Trajectory::default();
+    let (mut u_rebound_max, mut max_rebound_gap, mut min_gap) = (0.0f64, 0.0f64, f64::INFINITY);
+    // The first collision with the floor, from the contacts' log (sub-step resolution).
+    let first_impact = |fluid: &Fluid| {
+        fluid
+            .immersed()
+            .and_then(|ib| ib.collisions())
+            .and_then(|log| log.collisions.first().copied())
+    };
+    let after_impact = BOUNCE_AFTER_IMPACT * d / case.speed;
+    // A sphere that has not touched the wall this long after its release never will (low
+    // St: the film drains ever more slowly).
+    let give_up = (BOUNCE_START_GAP - BOUNCE_RELEASE_GAP + BOUNCE_NO_CONTACT) * d / case.speed;
+    loop {
+        let impact = first_impact(&fluid);
+        match impact {
+            Some(c) if fluid.time() >= c.start + after_impact => break,
+            None if fluid.time() > give_up => break,
+            _ => {}
+        }
+        fluid.step()?;
+        let body = fluid.immersed().expect("set above").bodies()[0];
+        let (z, w) = (body.centre[2], body.velocity[2]);
+        let gap = z - radius;
+        trajectory.t.push(fluid.time());
+        trajectory.z.push(z);
+        trajectory.w.push(w);
+        min_gap = min_gap.min(gap);
+        if impact.is_some() {
+            u_rebound_max = u_rebound_max.max(w);
+            max_rebound_gap = max_rebound_gap.max(gap);
+        }
+        progress(fluid.time(), gap / d);
+    }
+    let impact = first_impact(&fluid);
+    Ok(BounceReport {
+        st: case.density * case.speed * d / (9.0 * case.viscosity),
+        re: case.fluid_density * case.speed * d / case.viscosity,
+        e_dry: case.contacts.material.restitution,
+        e_eff: u_rebound_max / case.speed,
+        e_impact: impact.map_or(0.0, |c| u_rebound_max / c.impact_normal_velocity),
+        st_impact: impact.map(|c| case.density * c.impact_normal_velocity * d / (9.0 * case.viscosity)),
+        u_rebound_max,
+        max_rebound_gap: max_rebound_gap / d,
+        min_gap: min_gap / d,
+        max_overlap: impact.map_or(0.0, |c| c.max_overlap),
+        impact_time: impact.map(|c| c.start),
+        contact_duration: impact.and_then(|c| c.end.map(|end| end - c.start)),
+        impact_speed: impact.map_or(0.0, |c| c.impact_normal_velocity),
+        lubrication: case.contacts.lubrication,
+        contacts: case.contacts.mode.name(),
+        trajectory,
+        d_over_dx: case.d_over_dx,
+        cells,
+        steps: fluid.steps(),
+        wall_s: start.elapsed().as_secs_f64(),
+    })
+}

@@ -47,6 +47,8 @@
 //! # density = 1000.0                    #   (default "prescribed"), its density (kg/m³);
 //! # fixed_position = true               #   optionally its centre held (free rotation)
 //! # fixed_rotation = true               #   or its spin held
+//! # release_gap = 0.01                  #   at its initial velocity until 0.01 m from a
+//! # release_time = 0.5                  #   bounded face, or until t = 0.5 s
 //!
 //! [contacts]                  # optional: free bodies collide with each other and walls
 //! mode = "stretched"          # or "real" (Hertz–Mindlin with young, poisson)
@@ -54,6 +56,7 @@
 //! restitution = 0.97          # dry
 //! friction = 0.3
 //! substeps = 20               # dem sub-steps per contact time
+//! lubrication = true          # normal lubrication below the resolved gap
 //!
 //! # bodies_file = "positions.csv"       # x,y,z,radius rows (header line), spheres
 //!
@@ -63,20 +66,21 @@
 //!
 //! [output]
 //! directory = "out"
-//! vtk_every = 0               # steps between VTK snapshots (0: none)
-//! loads_every = 1             # steps between rows of loads.csv (0: none)
+//! vtk_every = 0               # steps between VTK snapshots (0: none): flow_*.vtk, bodies_*.vtk
+//! loads_every = 1             # steps between rows of loads.csv (0: none): loads and motion
 //! checkpoint_every = 0        # steps between checkpoints (0: only at the end)
+//! # with [contacts]: collisions.csv (body, partner, start, end, impact speed, overlap)
 //! ```
 
 use crate::bc::{BoundaryConditions, InflowProfile, VelocityBc};
-use crate::body::{Body, Motion, Shape};
+use crate::body::{Body, Motion, Release, Shape};
 use crate::error::{invalid, io, Error, Result};
 use crate::fluid::{Diffusion, Fluid, FluidParams, TimeStepControl};
 use crate::forcing::MeanFlowControl;
 use crate::grid::{Axis, Grid, Side};
 use crate::immersed::contacts::{ContactMode, ContactParams, DEFAULT_CONTACT_STEPS};
 use crate::immersed::{kernel::Kernel, ForcingParams, ImmersedBoundaries};
-use crate::output::{write_vtk, LoadsWriter};
+use crate::output::{write_bodies_vtk, write_collisions, write_vtk, LoadsWriter};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -257,14 +261,17 @@ impl BodySpec {
         let value = |v: String| format!("{v} (body {i})");
         match (self.motion.unwrap_or(MotionSpec::Prescribed), self.density) {
             (MotionSpec::Prescribed, None) => {
-                for (key, given) in [
-                    ("bodies.fixed_position", self.fixed_position),
-                    ("bodies.fixed_rotation", self.fixed_rotation),
-                ] {
+                let given = [
+                    ("bodies.fixed_position", self.fixed_position.map(|f| f.to_string())),
+                    ("bodies.fixed_rotation", self.fixed_rotation.map(|f| f.to_string())),
+                    ("bodies.release_time", self.release_time.map(|t| t.to_string())),
+                    ("bodies.release_gap", self.release_gap.map(|g| g.to_string())),
+                ];
+                for (key, given) in given {
                     if let Some(f) = given {
                         return Err(invalid(
                             key,
-                            value(f.to_string()),
+                            value(f),
                             "only with motion = \"free\" (a prescribed body moves as given)",
                         ));
                     }
@@ -285,6 +292,18 @@ impl BodySpec {
                 density,
                 fixed_position: self.fixed_position.unwrap_or(false),
                 fixed_rotation: self.fixed_rotation.unwrap_or(false),
+                release: match (self.release_time, self.release_gap) {
+                    (None, None) => Release::Immediately,
+                    (Some(t), None) => Release::AtTime(t),
+                    (None, Some(g)) => Release::AtWallGap(g),
+                    (Some(t), Some(_)) => {
+                        return Err(invalid(
+                            "bodies.release_time",
+                            value(t.to_string()),
+                            "release_time or release_gap, not both",
+                        ))
+                    }
+                },
             }),
         }
     }
@@ -309,6 +328,8 @@ pub struct ContactsSpec {
     pub poisson: Option<f64>,
     /// `dem` sub-steps per contact time (default and least 20).
     pub substeps: Option<usize>,
+    /// Normal lubrication below the resolved gap (default true).
+    pub lubrication: Option<bool>,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -353,6 +374,7 @@ impl ContactsSpec {
                 ..m
             },
             substeps_per_contact: self.substeps.unwrap_or(defaults.substeps_per_contact),
+            lubrication: self.lubrication.unwrap_or(defaults.lubrication),
             ..defaults
         };
         params.validate()?;
@@ -384,6 +406,10 @@ pub struct BodySpec {
     pub density: Option<f64>,
     pub fixed_position: Option<bool>,
     pub fixed_rotation: Option<bool>,
+    /// Free bodies: keep the initial velocity and spin until this time (s), or until the
+    /// surface comes within this gap (m) of a bounded face of the box.
+    pub release_time: Option<f64>,
+    pub release_gap: Option<f64>,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -789,6 +815,10 @@ impl Scene {
             if every(out.vtk_every, step) {
                 write_vtk(&fluid, &out.directory.join(format!("flow_{step:08}.vtk")))?;
                 vtk_files += 1;
+                if fluid.immersed().is_some() {
+                    let path = out.directory.join(format!("bodies_{step:08}.vtk"));
+                    write_bodies_vtk(&fluid, &path)?;
+                }
             }
             if every(out.checkpoint_every, step) {
                 fluid.save_checkpoint(&checkpoint)?;
@@ -796,6 +826,9 @@ impl Scene {
         }
         if let Some(w) = loads.as_mut() {
             w.flush()?;
+        }
+        if let Some(log) = fluid.immersed().and_then(|ib| ib.collisions()) {
+            write_collisions(&out.directory.join("collisions.csv"), log)?;
         }
         fluid.save_checkpoint(&checkpoint)?;
         let loads = fluid

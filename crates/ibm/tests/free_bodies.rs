@@ -21,6 +21,7 @@ fn free_bodies_are_checked() {
         density: 1.0,
         fixed_position,
         fixed_rotation,
+        release: ibm::body::Release::Immediately,
     };
     let c = [4.0; 3];
     for (b, key) in [

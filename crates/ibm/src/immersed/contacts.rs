@@ -23,12 +23,13 @@
 //! contacts are those of spheres of the same radius in the plane). Only free bodies
 //! collide; a free body touching a prescribed one is not handled.
 
-use super::BodyLoads;
+use super::{BodyLoads, FluidProperties, Stage};
 use crate::bc::{BoundaryConditions, VelocityBc};
 use crate::body::{Body, Motion};
 use crate::error::{invalid, Result};
 use crate::grid::{Axis, Grid, Side};
 use dem::{ContactModel, DemParams, DemSystem, Hooke, HookeStiffness, Material, Wall};
+use serde::Serialize;
 
 /// How contacts are integrated inside a fluid stage (see the module documentation).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -61,6 +62,9 @@ pub struct ContactParams {
     pub material: Material,
     /// `dem` sub-steps per contact time scale (at least 20).
     pub substeps_per_contact: usize,
+    /// Normal lubrication below the resolved gap ([`dem::Lubrication::costa`] in the
+    /// fluid's viscosity), on by default; off shows its effect.
+    pub lubrication: bool,
 }
 
 /// Default contact duration of a stretched contact, in fluid steps (Costa et al. 2015).
@@ -85,6 +89,7 @@ impl Default for ContactParams {
                 ..Material::default()
             },
             substeps_per_contact: MIN_SUBSTEPS_PER_CONTACT,
+            lubrication: true,
         }
     }
 }
@@ -125,8 +130,104 @@ pub(crate) struct Contacts {
     system: Option<DemSystem>,
     /// Duration of a stretched contact (s): N Δt of the first stage, or from a checkpoint.
     contact_time: Option<f64>,
-    /// Per body, its `dem` particle (free bodies only).
+    /// Per body, its `dem` particle (free bodies only), and per particle its body.
     particle_of: Vec<Option<usize>>,
+    body_of: Vec<usize>,
+    /// The face each wall is (`z_low`, ...).
+    wall_names: Vec<&'static str>,
+    log: CollisionLog,
+}
+
+/// What a body collided with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Partner {
+    /// Another body, by index.
+    Body(usize),
+    /// A face of the box (`x_low` ... `z_high`).
+    Wall(&'static str),
+}
+
+/// One collision: from the first overlap to the separation, sampled per `dem` sub-step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Collision {
+    pub body: usize,
+    pub partner: Partner,
+    /// Start and end (s); `end` is `None` while the contact lasts.
+    pub start: f64,
+    pub end: Option<f64>,
+    /// Normal approach speed at the first overlap (m/s).
+    pub impact_normal_velocity: f64,
+    /// Largest overlap (m).
+    pub max_overlap: f64,
+}
+
+/// Every collision so far, in order of their start.
+#[derive(Clone, Debug, Default)]
+pub struct CollisionLog {
+    pub collisions: Vec<Collision>,
+    /// Open contacts: (body, partner) → index into `collisions`.
+    open: std::collections::HashMap<(usize, Partner), usize>,
+}
+
+impl CollisionLog {
+    /// Record the overlap `gap` < 0 (m) at `time` of `body` with `partner` approaching at
+    /// `approach` (m/s), or close their contact when the gap opens.
+    fn touch(&mut self, time: f64, body: usize, partner: Partner, gap: f64, approach: f64) {
+        let key = (body, partner);
+        match (gap < 0.0, self.open.get(&key)) {
+            (true, Some(&k)) => {
+                let c = &mut self.collisions[k];
+                c.max_overlap = c.max_overlap.max(-gap);
+            }
+            (true, None) => {
+                self.open.insert(key, self.collisions.len());
+                self.collisions.push(Collision {
+                    body,
+                    partner,
+                    start: time,
+                    end: None,
+                    impact_normal_velocity: approach,
+                    max_overlap: -gap,
+                });
+            }
+            (false, Some(&k)) => {
+                self.collisions[k].end = Some(time);
+                self.open.remove(&key);
+            }
+            (false, None) => {}
+        }
+    }
+
+    /// Check every pair of particles (minimum image) and every particle against every
+    /// wall at `time` (s).
+    fn observe(
+        &mut self,
+        time: f64,
+        p: &dem::system::Particles,
+        walls: &[Wall],
+        wall_names: &[&'static str],
+        periodic: &dem::neighbour::Periodicity,
+        body_of: &[usize],
+    ) {
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        for i in 0..p.len() {
+            for j in i + 1..p.len() {
+                let d = dem::neighbour::separation(p.position[i], p.position[j], periodic);
+                let r = dot(d, d).sqrt();
+                let n = d.map(|x| x / r);
+                let relative = [0, 1, 2].map(|a| p.velocity[i][a] - p.velocity[j][a]);
+                let gap = r - p.radius[i] - p.radius[j];
+                self.touch(time, body_of[i], Partner::Body(body_of[j]), gap, -dot(relative, n));
+            }
+            for (wall, name) in walls.iter().zip(wall_names) {
+                let offset = [0, 1, 2].map(|a| p.position[i][a] - wall.point[a]);
+                let gap = dot(offset, wall.normal) - p.radius[i];
+                let relative = [0, 1, 2].map(|a| p.velocity[i][a] - wall.velocity[a]);
+                self.touch(time, body_of[i], Partner::Wall(name), gap, -dot(relative, wall.normal));
+            }
+        }
+    }
 }
 
 impl Contacts {
@@ -141,6 +242,7 @@ impl Contacts {
         params.validate()?;
         let lengths = grid.lengths();
         let mut walls = Vec::new();
+        let mut wall_names = Vec::new();
         let mut periodic = [None; 3];
         for axis in Axis::ALL.into_iter().filter(|a| grid.n[a.index()] > 1) {
             let a = axis.index();
@@ -148,8 +250,13 @@ impl Contacts {
                 periodic[a] = Some(lengths[a]);
                 continue;
             }
-            for (side, at, inward) in [(Side::Low, 0.0, 1.0), (Side::High, lengths[a], -1.0)] {
+            let faces = [
+                (Side::Low, 0.0, 1.0, ["x_low", "y_low", "z_low"][a]),
+                (Side::High, lengths[a], -1.0, ["x_high", "y_high", "z_high"][a]),
+            ];
+            for (side, at, inward, name) in faces {
                 if let VelocityBc::Wall { velocity } = *bcs.face(axis, side) {
+                    wall_names.push(name);
                     let (mut point, mut normal) = ([0.0; 3], [0.0; 3]);
                     point[a] = at;
                     normal[a] = inward;
@@ -163,6 +270,9 @@ impl Contacts {
                 }
             }
         }
+        let body_of = (0..bodies.len())
+            .filter(|&b| bodies[b].motion.is_free())
+            .collect();
         let mut next = 0;
         let particle_of = bodies
             .iter()
@@ -182,11 +292,18 @@ impl Contacts {
             system: None,
             contact_time: None,
             particle_of,
+            body_of,
+            wall_names,
+            log: CollisionLog::default(),
         })
     }
 
     pub(crate) fn params(&self) -> &ContactParams {
         &self.params
+    }
+
+    pub(crate) fn log(&self) -> &CollisionLog {
+        &self.log
     }
 
     /// Duration of a stretched contact (s), once fixed by the first stage.
@@ -200,15 +317,23 @@ impl Contacts {
         self.system = None;
     }
 
-    /// How far (m) a body in contact may overlap a wall before the run stops: half a cell,
-    /// where its markers (retracted 0.3 h inside the surface) still lie inside the box.
+    /// How far (m) a body in contact may overlap a wall before the run stops: one cell.
+    /// A stretched contact at impact speed u_i overlaps by about u_i N Δt/π, 0.7 h at
+    /// CFL 0.5 for an impact at the fastest speed in the box; markers that pass the wall
+    /// keep their renormalised near-wall stencils (the kernel still reaches unknowns).
     pub(crate) fn wall_overlap_allowed(&self, h: f64) -> f64 {
-        0.5 * h
+        h
     }
 
     /// The `dem` system for `bodies`, the wall material first, then one material per free
     /// body (its density), with each body's own mass and moment of inertia.
-    fn build(&mut self, bodies: &[Body], dt: f64, buoyant_gravity: f64) -> Result<DemSystem> {
+    fn build(
+        &mut self,
+        bodies: &[Body],
+        dt: f64,
+        buoyant_gravity: f64,
+        viscosity: f64,
+    ) -> Result<DemSystem> {
         let contact = match self.params.mode {
             ContactMode::Real => self.params.model,
             ContactMode::Stretched { contact_steps } => {
@@ -236,6 +361,10 @@ impl Contacts {
             DemParams {
                 contact,
                 periodic: self.periodic,
+                lubrication: self
+                    .params
+                    .lubrication
+                    .then(|| dem::Lubrication::costa(viscosity)),
                 ..DemParams::default()
             },
         )?;
@@ -264,29 +393,31 @@ impl Contacts {
         [0, 1, 2].map(|a| x[a] - self.origin[a])
     }
 
-    /// Advance the free bodies over a stage of `stage_dt` (s) of a fluid step `dt` under
-    /// the loads `held`, with contacts; held degrees of freedom are restored afterwards.
-    /// `gravity` (m/s²) and the fluid's `density` (kg/m³) bound a stretched contact's
-    /// duration (see the module documentation).
+    /// Advance the free bodies over `stage` under the loads `held`, with contacts; held
+    /// degrees of freedom are restored afterwards. The fluid's gravity and density bound
+    /// a stretched contact's duration (see the module documentation), its viscosity sets
+    /// the lubrication. The sub-step resolves both the contact time scale and the
+    /// lubrication's relaxation time with `substeps_per_contact` steps; after each, the
+    /// collision log is updated.
     pub(crate) fn advance(
         &mut self,
         bodies: &mut [Body],
         held: &[BodyLoads],
-        stage_dt: f64,
-        dt: f64,
-        gravity: [f64; 3],
-        density: f64,
+        stage: &Stage,
+        fluid: &FluidProperties,
     ) -> Result<()> {
         if self.system.is_none() {
-            let g = gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
+            let g = fluid.gravity.iter().map(|g| g * g).sum::<f64>().sqrt();
             let buoyant_gravity = bodies
                 .iter()
                 .filter_map(|b| match b.motion {
-                    Motion::Free { density: rho_p, .. } => Some(g * (1.0 - density / rho_p).abs()),
+                    Motion::Free { density: rho_p, .. } => {
+                        Some(g * (1.0 - fluid.density / rho_p).abs())
+                    }
                     Motion::Prescribed => None,
                 })
                 .fold(0.0, f64::max);
-            self.system = Some(self.build(bodies, dt, buoyant_gravity)?);
+            self.system = Some(self.build(bodies, stage.dt, buoyant_gravity, fluid.viscosity)?);
         }
         let system = self.system.as_mut().expect("built above");
         for (b, body) in bodies.iter().enumerate() {
@@ -299,8 +430,23 @@ impl Contacts {
             }
         }
         let per_scale = self.params.substeps_per_contact as f64;
-        let substeps = (stage_dt * per_scale / system.contact_time_scale()).ceil() as usize;
-        system.advance(stage_dt, substeps.max(1))?;
+        let scale = system
+            .contact_time_scale()
+            .min(system.lubrication_time_scale());
+        let substeps = ((stage.length * per_scale / scale).ceil() as usize).max(1);
+        let sub_dt = stage.length / substeps as f64;
+        let start = stage.end - stage.length;
+        for s in 0..substeps {
+            system.advance(sub_dt, 1)?;
+            self.log.observe(
+                start + (s + 1) as f64 * sub_dt,
+                &system.particles,
+                &self.walls,
+                &self.wall_names,
+                &self.periodic,
+                &self.body_of,
+            );
+        }
         for (b, body) in bodies.iter_mut().enumerate() {
             let (
                 Some(i),

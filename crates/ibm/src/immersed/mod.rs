@@ -23,7 +23,9 @@ pub mod kernel;
 pub mod markers;
 mod motion;
 
-use crate::body::{Body, Kinematics, Motion, Shape};
+pub(crate) use motion::{FluidProperties, Stage};
+
+use crate::body::{Body, Kinematics, Motion, Release, Shape};
 use crate::error::{invalid, Result};
 use crate::field::Field;
 use crate::grid::{Axis, Grid, Location};
@@ -246,6 +248,11 @@ impl ImmersedBoundaries {
             .as_ref()
             .map(|c| c.params())
             .or(self.contact_params.as_ref())
+    }
+
+    /// The collisions so far (None without contacts).
+    pub fn collisions(&self) -> Option<&contacts::CollisionLog> {
+        self.contacts.as_ref().map(|c| c.log())
     }
 
     /// Duration of a stretched contact (s), once contacts have started.
@@ -758,6 +765,7 @@ fn check_motion(b: usize, body: &Body) -> Result<()> {
         density,
         fixed_position,
         fixed_rotation,
+        release,
     } = body.motion
     {
         if !(density.is_finite() && density > 0.0) {
@@ -783,6 +791,23 @@ fn check_motion(b: usize, body: &Body) -> Result<()> {
                 ),
                 "[0, 0, 0]: its rotation is held",
             ));
+        }
+        match release {
+            Release::AtTime(t) if !(t.is_finite() && t >= 0.0) => {
+                return Err(invalid(
+                    "body release_time",
+                    format!("{t} (body {b})"),
+                    "a finite time >= 0 s",
+                ))
+            }
+            Release::AtWallGap(g) if !(g.is_finite() && g >= 0.0) => {
+                return Err(invalid(
+                    "body release_gap",
+                    format!("{g} (body {b})"),
+                    "a finite gap >= 0 m",
+                ))
+            }
+            _ => {}
         }
     }
     Ok(())

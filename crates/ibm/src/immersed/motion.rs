@@ -20,25 +20,45 @@
 //! move would drop a term of the size of the volume-fraction jitter each time.
 
 use super::{fits_bounded_faces, interior_faces, momentum_inside, BodyLoads, ImmersedBoundaries};
-use crate::body::Motion;
+use crate::body::{Body, Motion, Release};
 use crate::error::{invalid, Result};
+
+/// One RK3 stage as the free bodies see it (s).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Stage {
+    /// 2α_kΔt.
+    pub length: f64,
+    /// The step's Δt.
+    pub dt: f64,
+    /// The time at the stage's end.
+    pub end: f64,
+}
+
+/// What the bodies need of the fluid (SI units).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct FluidProperties {
+    pub density: f64,
+    pub viscosity: f64,
+    pub gravity: [f64; 3],
+}
 
 impl ImmersedBoundaries {
     pub(crate) fn has_free_bodies(&self) -> bool {
         self.bodies.iter().any(|b| b.motion.is_free())
     }
 
-    /// Free bodies after a stage of length `stage_dt` (s) of a step `dt` long, from its
-    /// projected velocity `velocity`; ρ_f `density` (kg/m³), `gravity` (m/s²). Fails if a
-    /// body would cross a bounded face (no contacts) or its contacts fail.
+    /// Free bodies after an RK3 stage (`stage`), from its projected velocity `velocity`,
+    /// in a fluid of properties `fluid`. Fails if a body would cross a bounded face (no
+    /// contacts) or its contacts fail. A body whose release is due at the end of a stage
+    /// follows its loads from the next.
     pub(crate) fn advance_free_bodies(
         &mut self,
         velocity: &[crate::field::Field; 3],
-        stage_dt: f64,
-        dt: f64,
-        density: f64,
-        gravity: [f64; 3],
+        stage: &Stage,
+        fluid: &FluidProperties,
     ) -> Result<()> {
+        let (stage_dt, density, gravity, time) =
+            (stage.length, fluid.density, fluid.gravity, stage.end);
         if !self.has_free_bodies() {
             return Ok(());
         }
@@ -55,12 +75,17 @@ impl ImmersedBoundaries {
                 density: body_density,
                 fixed_position,
                 fixed_rotation,
+                release,
             } = body.motion
             else {
                 continue;
             };
             let (p, l) = momentum_inside(&self.interior[b], velocity);
             let measured_before = std::mem::replace(&mut before[b], (p, l));
+            if release != Release::Immediately {
+                // Not yet released: no load, so it keeps its velocity and spin.
+                continue;
+            }
             let volume = body.volume(thickness);
             let mass = body_density * volume;
             let stage = &self.stage_loads[b];
@@ -78,7 +103,7 @@ impl ImmersedBoundaries {
         }
         let result = match &mut self.contacts {
             Some(contacts) => {
-                contacts.advance(&mut self.bodies, &self.held, stage_dt, dt, gravity, density)
+                contacts.advance(&mut self.bodies, &self.held, stage, fluid)
             }
             None => {
                 for (body, load) in self.bodies.iter_mut().zip(&self.held) {
@@ -113,6 +138,21 @@ impl ImmersedBoundaries {
                     self.near_boundary |= self.rebuild_stencils(&grid, periodic, b)?;
                     interior_faces(&grid, periodic, &self.bodies[b], &mut self.interior[b]);
                 }
+                let body = &mut self.bodies[b];
+                let due = match body.motion {
+                    Motion::Free {
+                        release: Release::AtTime(at),
+                        ..
+                    } => time >= at,
+                    Motion::Free {
+                        release: Release::AtWallGap(gap),
+                        ..
+                    } => wall_gap(&grid, periodic, body) <= gap,
+                    _ => false,
+                };
+                if due {
+                    body.motion = body.motion.released(Release::Immediately);
+                }
             }
             Ok(())
         });
@@ -120,6 +160,12 @@ impl ImmersedBoundaries {
         self.stage_momentum = Some(before);
         self.layout = Some((grid, periodic));
         result
+    }
+
+    /// Body `b` follows its loads from now on (a restart after its release).
+    pub(crate) fn release(&mut self, b: usize) {
+        let body = &mut self.bodies[b];
+        body.motion = body.motion.released(Release::Immediately);
     }
 
     /// After a restart: the internal momenta of every body measured now, those of free
@@ -163,6 +209,7 @@ impl ImmersedBoundaries {
             if let Motion::Free {
                 density: body_density,
                 fixed_position: false,
+                release: Release::Immediately,
                 ..
             } = body.motion
             {
@@ -176,10 +223,23 @@ impl ImmersedBoundaries {
     }
 }
 
+/// The smallest gap (m) between a body's surface and a bounded face of the box.
+fn wall_gap(grid: &crate::grid::Grid, periodic: [bool; 3], body: &Body) -> f64 {
+    let lengths = grid.lengths();
+    let r = body.shape.radius();
+    (0..3)
+        .filter(|&a| !periodic[a] && grid.n[a] > 1)
+        .map(|a| {
+            let x = body.centre[a] - grid.origin[a];
+            (x - r).min(lengths[a] - x - r)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
 /// A body under a load held over `stage_dt` (s): the exact solution of m dV/dt = F,
 /// I dω/dt = T with F, T constant (the centre by the trapezoidal rule, which is exact
 /// here). Prescribed bodies have no load and are left alone.
-fn advance_held(body: &mut crate::body::Body, load: &BodyLoads, stage_dt: f64, thickness: f64) {
+fn advance_held(body: &mut Body, load: &BodyLoads, stage_dt: f64, thickness: f64) {
     let Motion::Free { density, .. } = body.motion else {
         return;
     };
