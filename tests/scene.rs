@@ -414,3 +414,64 @@ fn forcing_passes_follow_the_diffusion_scheme() {
         }
     }
 }
+
+/// `[initial] velocity = "couette"`: the linear profile between the two moving walls,
+/// refused without exactly one such pair.
+#[test]
+fn couette_initial_velocity() {
+    let text = |walls: &str| {
+        format!(
+            r#"
+[domain]
+cells = [8, 16, 8]
+spacing = 0.125
+[boundaries]
+{walls}
+[fluid]
+density = 1.0
+viscosity = 0.1
+[initial]
+velocity = "couette"
+"#
+        )
+    };
+    let base = scratch("couette");
+    let moving = r#"y_low = { type = "wall", velocity = [-1.0, 0.0, 0.0] }
+y_high = { type = "wall", velocity = [1.0, 0.0, 0.0] }"#;
+    let fluid = Scene::parse(&text(moving), &base).unwrap().build().unwrap();
+    let grid = fluid.grid().clone();
+    let u = &fluid.velocity()[0];
+    for j in 0..16 {
+        let y = grid.position(ibm::Location::Face(ibm::Axis::X), 3, j, 2)[1];
+        let expected = -1.0 + 2.0 * y / 2.0;
+        assert!((u.at(3, j, 2) - expected).abs() < 1e-12, "j {j}: {}", u.at(3, j, 2));
+    }
+    for walls in ["", "y = { type = \"wall\" }"] {
+        let e = Scene::parse(&text(walls), &base)
+            .and_then(|s| s.build().map(|_| ()))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("initial.velocity"), "{e}");
+    }
+}
+
+/// The drafting–kissing–tumbling example builds: two free discs, walls, gravity, contacts
+/// without lubrication (refused on a 2-D grid).
+#[test]
+fn dkt_example_scene_builds() {
+    let text = include_str!("../examples/scenes/dkt.toml");
+    let fluid = Scene::parse(text, Path::new("examples/scenes"))
+        .unwrap()
+        .build()
+        .unwrap();
+    let ib = fluid.immersed().unwrap();
+    assert_eq!(ib.bodies().len(), 2);
+    assert!(ib.bodies().iter().all(|b| b.motion.is_free()));
+    assert_eq!(ib.contact_params().unwrap().mode.name(), "stretched");
+    let with_lubrication = text.replace("lubrication = false", "lubrication = true");
+    let e = Scene::parse(&with_lubrication, Path::new("examples/scenes"))
+        .and_then(|s| s.build().map(|_| ()))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("contacts.lubrication"), "{e}");
+}

@@ -60,6 +60,9 @@
 //!
 //! # bodies_file = "positions.csv"       # x,y,z,radius rows (header line), spheres
 //!
+//! [initial]                   # optional
+//! velocity = "couette"        # linear profile between two moving walls (default "rest")
+//!
 //! [stop]
 //! end_time = 20.0             # s
 //! max_steps = 100000
@@ -100,6 +103,9 @@ pub struct Scene {
     pub bodies: Vec<BodySpec>,
     /// Soft-sphere contacts of free bodies (none without the table).
     pub contacts: Option<ContactsSpec>,
+    /// The initial velocity field (default: at rest, or the inflow or bulk velocity).
+    #[serde(default)]
+    pub initial: InitialSpec,
     /// CSV of sphere positions `x,y,z,radius` (header line), relative to the scene file.
     pub bodies_file: Option<PathBuf>,
     #[serde(default)]
@@ -307,6 +313,22 @@ impl BodySpec {
             }),
         }
     }
+}
+
+/// `[initial]`: `velocity = "couette"` starts a walled box at the linear profile between
+/// its two moving walls (the Couette flow a shear case would otherwise wait a viscous
+/// time for); the walls must face each other across one axis.
+#[derive(Clone, Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    pub velocity: Option<InitialVelocity>,
+}
+
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum InitialVelocity {
+    Rest,
+    Couette,
 }
 
 /// `[contacts]`: how free bodies collide with each other and the walls (see
@@ -650,6 +672,30 @@ impl Scene {
         Ok(())
     }
 
+    /// The one axis whose two faces are walls moving at different velocities, and their
+    /// velocities, for `[initial] velocity = "couette"`.
+    fn couette_walls(&self, bcs: &BoundaryConditions) -> Result<(Axis, [f64; 3], [f64; 3])> {
+        let pairs: Vec<_> = Axis::ALL
+            .into_iter()
+            .filter_map(|axis| match (bcs.face(axis, Side::Low), bcs.face(axis, Side::High)) {
+                (VelocityBc::Wall { velocity: low }, VelocityBc::Wall { velocity: high })
+                    if low != high =>
+                {
+                    Some((axis, *low, *high))
+                }
+                _ => None,
+            })
+            .collect();
+        match pairs.as_slice() {
+            [one] => Ok(*one),
+            _ => Err(invalid(
+                "initial.velocity",
+                format!("couette with {} pairs of walls moving apart", pairs.len()),
+                "exactly one axis whose two faces are walls with different velocities",
+            )),
+        }
+    }
+
     fn boundary_conditions(&self) -> Result<BoundaryConditions> {
         let b = &self.boundaries;
         let mut bcs = BoundaryConditions::periodic();
@@ -780,6 +826,14 @@ impl Scene {
         if let Some(m) = &self.fluid.mean_flow {
             let axis: Axis = m.axis.into();
             fluid.set_velocity(|a, _| if a == axis { m.bulk_velocity } else { 0.0 });
+        }
+        if self.initial.velocity == Some(InitialVelocity::Couette) {
+            let (axis, low, high) = self.couette_walls(fluid.boundary_conditions())?;
+            let (origin, length) = (grid.origin[axis.index()], grid.lengths()[axis.index()]);
+            fluid.set_velocity(|c, x| {
+                let s = (x[axis.index()] - origin) / length;
+                low[c.index()] + s * (high[c.index()] - low[c.index()])
+            });
         }
         Ok(fluid)
     }

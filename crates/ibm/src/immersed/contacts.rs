@@ -240,6 +240,13 @@ impl Contacts {
         bodies: &[Body],
     ) -> Result<Self> {
         params.validate()?;
+        if params.lubrication && grid.is_two_dimensional() {
+            return Err(invalid(
+                "contacts.lubrication",
+                "true on a 2-D grid",
+                "false for discs (its resistance fits are for spheres)",
+            ));
+        }
         let lengths = grid.lengths();
         let mut walls = Vec::new();
         let mut wall_names = Vec::new();
