@@ -74,5 +74,60 @@ fn rk3_step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, poisson, rk3_step);
+/// 50 spheres (φ 0.1, D/h 8, random packing, periodic box of 51³ cells) under gravity:
+/// one step with the spheres fixed, and with them free and colliding (stretched contacts
+/// with lubrication, stencils rebuilt every stage). The README's free-particle cost ratio.
+fn free_particles(c: &mut Criterion) {
+    use ibm::body::{Body, Motion, Shape};
+    use ibm::immersed::contacts::ContactParams;
+    use ibm::immersed::{ForcingParams, ImmersedBoundaries};
+    let mut group = c.benchmark_group("free_particles");
+    group
+        .sample_size(10)
+        .measurement_time(Duration::from_secs(10));
+    let (packing, _) = dem::packing::hard_sphere_fluid(50, 0.5, 0.1, 0.1, 1).unwrap();
+    let d_over_dx = 8.0;
+    let n = (packing.box_length * d_over_dx).round() as usize;
+    let h = packing.box_length / n as f64;
+    for free in [false, true] {
+        let grid = ibm::Grid::new([n; 3], h)
+            .unwrap()
+            .with_ghost_layers(2)
+            .unwrap();
+        let params = ibm::FluidParams {
+            density: 1.0,
+            viscosity: 0.02,
+            gravity: [0.0, 0.0, -1.0],
+            time_step: ibm::TimeStepControl::Fixed(0.01),
+            ..Default::default()
+        };
+        let mut fluid =
+            ibm::Fluid::new(grid.clone(), ibm::BoundaryConditions::periodic(), params).unwrap();
+        let motion = if free {
+            Motion::free(2.0)
+        } else {
+            Motion::Prescribed
+        };
+        let bodies = packing
+            .centres
+            .iter()
+            .map(|&c| Body::fixed(Shape::Sphere { radius: 0.5 }, c).with_motion(motion))
+            .collect();
+        let mut immersed =
+            ImmersedBoundaries::new(&grid, bodies, ForcingParams::default()).unwrap();
+        if free {
+            immersed = immersed.with_contacts(ContactParams::default()).unwrap();
+        }
+        fluid.set_immersed(immersed).unwrap();
+        fluid.step().unwrap();
+        group.throughput(Throughput::Elements((n * n * n) as u64));
+        let name = if free { "free_colliding" } else { "fixed" };
+        group.bench_function(BenchmarkId::new(name, n), |b| {
+            b.iter(|| fluid.step().unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, poisson, rk3_step, free_particles);
 criterion_main!(benches);

@@ -444,7 +444,11 @@ y_high = { type = "wall", velocity = [1.0, 0.0, 0.0] }"#;
     for j in 0..16 {
         let y = grid.position(ibm::Location::Face(ibm::Axis::X), 3, j, 2)[1];
         let expected = -1.0 + 2.0 * y / 2.0;
-        assert!((u.at(3, j, 2) - expected).abs() < 1e-12, "j {j}: {}", u.at(3, j, 2));
+        assert!(
+            (u.at(3, j, 2) - expected).abs() < 1e-12,
+            "j {j}: {}",
+            u.at(3, j, 2)
+        );
     }
     for walls in ["", "y = { type = \"wall\" }"] {
         let e = Scene::parse(&text(walls), &base)
@@ -465,6 +469,7 @@ fn dkt_example_scene_builds() {
         .build()
         .unwrap();
     let ib = fluid.immersed().unwrap();
+    assert_eq!(fluid.grid().n, [256, 768, 1]);
     assert_eq!(ib.bodies().len(), 2);
     assert!(ib.bodies().iter().all(|b| b.motion.is_free()));
     assert_eq!(ib.contact_params().unwrap().mode.name(), "stretched");

@@ -1,11 +1,13 @@
 //! Free and colliding particles: a sphere settling onto the floor of a closed box against
-//! ten Cate et al. (2002), and a sphere bouncing off a wall against the wet-restitution
-//! fit of Legendre et al. (2006). Reference: `validation/free_particles.toml`.
+//! ten Cate et al. (2002), a sphere bouncing off a wall against the wet-restitution fit of
+//! Legendre et al. (2006), and two discs drafting, kissing and tumbling against Uhlmann
+//! (2005). Reference: `validation/free_particles.toml`.
 
 use super::{Case, Criterion, Result, Row, Tier};
 use closures::reference::{value, values, File};
-use ibm::immersed::contacts::ContactParams;
+use ibm::immersed::contacts::{Collision, ContactParams, Partner};
 use ibm::particles::{bounce, settling, BounceCase, BounceReport, SettlingCase, SettlingReport};
+use ibm::scene::Scene;
 
 pub fn cases() -> Vec<Case> {
     vec![
@@ -32,6 +34,18 @@ pub fn cases() -> Vec<Case> {
             tier: Tier::Full,
             description: "wet restitution at St 10, 30, 100, 192, 742, D/h 16, against exp(−35/St) within ±0.1 (issue 12); St 30 without lubrication",
             run: wet_bounce_full,
+        },
+        Case {
+            name: "dkt-quick",
+            tier: Tier::Quick,
+            description: "drafting–kissing–tumbling of two discs (Uhlmann 2005 set-up), D/h 12 and 16: the error of the kissing start falls",
+            run: dkt_quick,
+        },
+        Case {
+            name: "dkt",
+            tier: Tier::Full,
+            description: "drafting–kissing–tumbling, the example scene at D/h 32: kissing starts within 15 % of Uhlmann's 0.17 s (issue 12)",
+            run: dkt_full,
         },
     ]
 }
@@ -193,7 +207,11 @@ fn wet_bounce_quick() -> Result<Vec<Row>> {
     let st = |r: &BounceReport| r.st_impact.unwrap_or(0.0);
     Ok(vec![
         bounce_row(
-            format!("e/e_dry at St_i {:.0}, D/h {} (recorded)", st(&coarse), grids[0]),
+            format!(
+                "e/e_dry at St_i {:.0}, D/h {} (recorded)",
+                st(&coarse),
+                grids[0]
+            ),
             &coarse,
             e_coarse,
             Criterion::recorded(Some(fit_coarse)),
@@ -244,4 +262,125 @@ fn wet_bounce_full() -> Result<Vec<Row>> {
         Criterion::recorded(Some(fit)),
     ));
     Ok(rows)
+}
+
+const UHLMANN: &str = "Uhlmann (2005), J. Comput. Phys. 209:448 (digitised)";
+
+/// The DKT example scene at D/h `d` (the scene's own resolution when `None`): the first
+/// contact between the discs, the time the run ended, and the run.
+fn dkt(d: Option<f64>) -> Result<(Option<Collision>, f64, [usize; 3], u64, f64)> {
+    let start = std::time::Instant::now();
+    let text = include_str!("../../examples/scenes/dkt.toml");
+    let mut scene = Scene::parse(text, std::path::Path::new("."))?;
+    if let Some(d) = d {
+        let h = 2.0 * scene.bodies[0].radius / d;
+        let old = scene.domain.spacing;
+        for a in 0..2 {
+            scene.domain.cells[a] = (scene.domain.cells[a] as f64 * old / h).round() as usize;
+        }
+        scene.domain.spacing = h;
+        for body in &mut scene.bodies {
+            body.centre[2] = 0.5 * h;
+        }
+    }
+    let end = scene.stop.end_time.unwrap_or(0.5);
+    let mut fluid = scene.build()?;
+    let kiss = |fluid: &ibm::Fluid| {
+        fluid
+            .immersed()
+            .and_then(|ib| ib.collisions())
+            .and_then(|log| {
+                log.collisions
+                    .iter()
+                    .find(|c| matches!(c.partner, Partner::Body(_)))
+                    .copied()
+            })
+    };
+    // The kiss ends before the reference's tumbling (0.28 s): run until then or the end.
+    while fluid.time() < end && kiss(&fluid).is_none_or(|c| c.end.is_none()) {
+        fluid.step()?;
+    }
+    Ok((
+        kiss(&fluid),
+        fluid.time(),
+        fluid.grid().n,
+        fluid.steps(),
+        start.elapsed().as_secs_f64(),
+    ))
+}
+
+fn dkt_row(
+    label: String,
+    value: f64,
+    criterion: Criterion,
+    d: String,
+    cells: [usize; 3],
+    steps: u64,
+    wall: f64,
+) -> Row {
+    Row::new(label, value, criterion, UHLMANN)
+        .resolution(format!("D/h {d}, {steps} steps, stretched contacts"))
+        .cells(cells.iter().product())
+        .wall_s(wall)
+}
+
+fn dkt_quick() -> Result<Vec<Row>> {
+    let grids = values(File::FreeParticles, "dkt_quick.d_over_dx")?;
+    let reference = value(File::FreeParticles, "dkt.kiss_start")?;
+    let mut rows = Vec::new();
+    let mut previous: Option<f64> = None;
+    for d in grids {
+        let (kiss, ended, cells, steps, wall) = dkt(Some(d))?;
+        // No contact by the end: the start is later, the error at least this.
+        let start = kiss.map_or(ended, |c| c.start);
+        let error = (start / reference - 1.0).abs();
+        rows.push(dkt_row(
+            format!(
+                "relative error of the kissing start, D/h {d} (start {})",
+                kiss.map_or(format!("after the end, {ended:.3} s"), |c| format!(
+                    "{:.4} s",
+                    c.start
+                ))
+            ),
+            error,
+            previous.map_or(Criterion::recorded(None), Criterion::at_most),
+            d.to_string(),
+            cells,
+            steps,
+            wall,
+        ));
+        previous = Some(error);
+    }
+    Ok(rows)
+}
+
+fn dkt_full() -> Result<Vec<Row>> {
+    let reference = value(File::FreeParticles, "dkt.kiss_start")?;
+    let reference_end = value(File::FreeParticles, "dkt.kiss_end")?;
+    let tolerance = value(File::FreeParticles, "dkt.tolerance")?;
+    let (kiss, ended, cells, steps, wall) = dkt(None)?;
+    // Without a contact (or its end) by the end of the run, the run's end stands in: a
+    // lower bound that fails the check.
+    let start = kiss.map_or(ended, |c| c.start);
+    let end = kiss.and_then(|c| c.end).unwrap_or(ended);
+    Ok(vec![
+        dkt_row(
+            "kissing start (s), example scene".into(),
+            start,
+            Criterion::relative(reference, tolerance),
+            "32".into(),
+            cells,
+            steps,
+            wall,
+        ),
+        dkt_row(
+            "kissing end (s), example scene (recorded)".into(),
+            end,
+            Criterion::recorded(Some(reference_end)),
+            "32".into(),
+            cells,
+            steps,
+            wall,
+        ),
+    ])
 }

@@ -1,4 +1,4 @@
-//! Report building blocks: CSV, JSON, Markdown tables and SVG plots (log axes).
+//! Report building blocks: CSV, JSON, Markdown tables and SVG plots (log or linear axes).
 
 use crate::error::{Error, Result};
 use plotters::prelude::*;
@@ -105,23 +105,12 @@ pub fn log_log_plot(
     y_label: &str,
     series: &[Series],
 ) -> Result<()> {
-    let pts = series
-        .iter()
-        .flat_map(|s| s.points.iter())
-        .filter(|p| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite());
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, 0.0f64, f64::INFINITY, 0.0f64);
-    for &(x, y) in pts {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    }
-    if !(x0.is_finite() && y0.is_finite()) {
+    let positive = |p: &(f64, f64)| p.0 > 0.0 && p.1 > 0.0 && p.0.is_finite() && p.1.is_finite();
+    let Some([x0, x1, y0, y1]) = bounds(series, positive) else {
         return Err(Error::Report("nothing positive to plot on log axes".into()));
-    }
-    let err = |e: Box<dyn std::error::Error>| Error::Report(e.to_string());
+    };
     let root = SVGBackend::new(path, (720, 520)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(Box::new(e)))?;
+    root.fill(&WHITE).map_err(report_error)?;
     let mut chart = ChartBuilder::on(&root)
         .caption(title, ("sans-serif", 20))
         .margin(12)
@@ -131,31 +120,99 @@ pub fn log_log_plot(
             (x0 / 1.3..x1 * 1.3).log_scale(),
             (y0 / 1.3..y1 * 1.3).log_scale(),
         )
-        .map_err(|e| err(Box::new(e)))?;
+        .map_err(report_error)?;
     chart
         .configure_mesh()
         .x_desc(x_label)
         .y_desc(y_label)
         .draw()
-        .map_err(|e| err(Box::new(e)))?;
+        .map_err(report_error)?;
+    draw_series(&mut chart, series, positive)?;
+    root.present().map_err(report_error)?;
+    Ok(())
+}
+
+/// An x–y plot with linear axes (5 % margins), written as SVG.
+pub fn linear_plot(
+    path: &Path,
+    title: &str,
+    x_label: &str,
+    y_label: &str,
+    series: &[Series],
+) -> Result<()> {
+    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+    let Some([x0, x1, y0, y1]) = bounds(series, finite) else {
+        return Err(Error::Report("nothing finite to plot".into()));
+    };
+    let pad = |lo: f64, hi: f64| {
+        let m = 0.05 * (hi - lo).max(1e-300);
+        lo - m..hi + m
+    };
+    let root = SVGBackend::new(path, (720, 520)).into_drawing_area();
+    root.fill(&WHITE).map_err(report_error)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(title, ("sans-serif", 20))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(64)
+        .build_cartesian_2d(pad(x0, x1), pad(y0, y1))
+        .map_err(report_error)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .draw()
+        .map_err(report_error)?;
+    draw_series(&mut chart, series, finite)?;
+    root.present().map_err(report_error)?;
+    Ok(())
+}
+
+fn report_error(e: impl std::error::Error) -> Error {
+    Error::Report(e.to_string())
+}
+
+/// [x0, x1, y0, y1] over the points that pass `keep`, if any.
+fn bounds(series: &[Series], keep: impl Fn(&(f64, f64)) -> bool) -> Option<[f64; 4]> {
+    let mut b = [
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    ];
+    for &(x, y) in series
+        .iter()
+        .flat_map(|s| s.points.iter())
+        .filter(|p| keep(p))
+    {
+        b = [b[0].min(x), b[1].max(x), b[2].min(y), b[3].max(y)];
+    }
+    b[0].is_finite().then_some(b)
+}
+
+/// Every series as markers or a line, with its legend entry.
+fn draw_series<'a, X, Y>(
+    chart: &mut ChartContext<'a, SVGBackend<'a>, Cartesian2d<X, Y>>,
+    series: &[Series],
+    keep: impl Fn(&(f64, f64)) -> bool,
+) -> Result<()>
+where
+    X: Ranged<ValueType = f64>,
+    Y: Ranged<ValueType = f64>,
+{
     for (i, s) in series.iter().enumerate() {
         let color = Palette99::pick(i).to_rgba();
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|p| p.0 > 0.0 && p.1 > 0.0)
-            .collect();
+        let pts: Vec<(f64, f64)> = s.points.iter().copied().filter(|p| keep(p)).collect();
         if s.markers {
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 4, color.filled())))
-                .map_err(|e| err(Box::new(e)))?
+                .map_err(report_error)?
                 .label(s.label.clone())
                 .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
         } else {
             chart
                 .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                .map_err(|e| err(Box::new(e)))?
+                .map_err(report_error)?
                 .label(s.label.clone())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
@@ -167,7 +224,6 @@ pub fn log_log_plot(
         .background_style(WHITE.mix(0.8))
         .border_style(BLACK)
         .draw()
-        .map_err(|e| err(Box::new(e)))?;
-    root.present().map_err(|e| err(Box::new(e)))?;
+        .map_err(report_error)?;
     Ok(())
 }

@@ -55,7 +55,13 @@ impl Lubrication {
             ("lubrication range_pair", self.range_pair),
             ("lubrication range_wall", self.range_wall),
         ] {
-            crate::error::in_range(name, range, self.roughness, 0.2, "eps_sigma < eps_Delta <= 0.2 (within the Verlet skin)")?;
+            crate::error::in_range(
+                name,
+                range,
+                self.roughness,
+                0.2,
+                "eps_sigma < eps_Delta <= 0.2 (within the Verlet skin)",
+            )?;
         }
         Ok(())
     }
@@ -98,7 +104,8 @@ impl Lubrication {
     /// sphere of mass `mass` (kg) and radius `radius` (m) (s): an explicit sub-step must
     /// stay below it.
     pub fn relaxation_time(&self, mass: f64, radius: f64) -> f64 {
-        let saturated = self.correction(self.roughness, self.range_wall, Self::lambda_wall)
+        let saturated = self
+            .correction(self.roughness, self.range_wall, Self::lambda_wall)
             .max(self.correction(self.roughness, self.range_pair, Self::lambda_pair));
         mass / (6.0 * std::f64::consts::PI * self.viscosity * radius * saturated)
     }
@@ -126,11 +133,16 @@ mod tests {
         let lub = Lubrication::costa(0.01);
         let (r, v) = (1e-3, 0.1);
         let six_pi_mu = 6.0 * std::f64::consts::PI * 0.01;
-        let wall = six_pi_mu * r * v * (Lubrication::lambda_wall(0.01) - Lubrication::lambda_wall(0.075));
+        let wall =
+            six_pi_mu * r * v * (Lubrication::lambda_wall(0.01) - Lubrication::lambda_wall(0.075));
         assert!((lub.wall_force(0.01 * r, r, v) / wall - 1.0).abs() < 1e-12);
         // Equal spheres: R = 2R*, each approaching at half the relative rate.
         let r_star = 0.5 * r;
-        let pair = six_pi_mu * r * 0.5 * v * (Lubrication::lambda_pair(0.01) - Lubrication::lambda_pair(0.025));
+        let pair = six_pi_mu
+            * r
+            * 0.5
+            * v
+            * (Lubrication::lambda_pair(0.01) - Lubrication::lambda_pair(0.025));
         assert!((lub.pair_force(0.01 * r, r_star, v) / pair - 1.0).abs() < 1e-12);
         // Nothing at or beyond ε_Δ, nothing in solid contact, saturated below ε_σ.
         assert_eq!(lub.wall_force(0.075 * r, r, v), 0.0);
@@ -138,8 +150,16 @@ mod tests {
         assert_eq!(lub.wall_force(-1e-7, r, v), 0.0);
         assert_eq!(lub.wall_force(1e-7, r, v), lub.wall_force(1e-6, r, v));
         assert!(lub.wall_force(0.07 * r, r, v) > 0.0);
-        assert!(lub.wall_force(0.01 * r, r, -v) < 0.0, "separating: attractive");
+        assert!(
+            lub.wall_force(0.01 * r, r, -v) < 0.0,
+            "separating: attractive"
+        );
         assert!(lub.validate().is_ok());
-        assert!(Lubrication { roughness: 0.1, ..lub }.validate().is_err());
+        assert!(Lubrication {
+            roughness: 0.1,
+            ..lub
+        }
+        .validate()
+        .is_err());
     }
 }

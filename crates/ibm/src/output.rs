@@ -340,12 +340,18 @@ pub fn write_bodies_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
         for i in 0..n {
             writeln!(w, "1 {i}")?;
         }
-        writeln!(w, "POINT_DATA {n}\nSCALARS radius double 1\nLOOKUP_TABLE default")?;
+        writeln!(
+            w,
+            "POINT_DATA {n}\nSCALARS radius double 1\nLOOKUP_TABLE default"
+        )?;
         for b in bodies {
             writeln!(w, "{:e}", b.shape.radius())?;
         }
         for (name, get) in [
-            ("velocity", (|b: &crate::body::Body| b.velocity) as fn(&crate::body::Body) -> [f64; 3]),
+            (
+                "velocity",
+                (|b: &crate::body::Body| b.velocity) as fn(&crate::body::Body) -> [f64; 3],
+            ),
             ("angular_velocity", |b| b.angular_velocity),
         ] {
             writeln!(w, "VECTORS {name} double")?;
@@ -366,7 +372,10 @@ pub fn write_collisions(path: &Path, log: &crate::immersed::contacts::CollisionL
     let file = std::fs::File::create(path).map_err(|e| io(path, e))?;
     let mut w = BufWriter::new(file);
     let mut out = || -> std::io::Result<()> {
-        writeln!(w, "body,partner,start,end,impact_normal_velocity,max_overlap")?;
+        writeln!(
+            w,
+            "body,partner,start,end,impact_normal_velocity,max_overlap"
+        )?;
         for c in &log.collisions {
             let partner = match c.partner {
                 Partner::Body(b) => format!("body {b}"),

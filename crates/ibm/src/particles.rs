@@ -340,8 +340,8 @@ pub fn bounce(case: &BounceCase, mut progress: impl FnMut(f64, f64)) -> Result<B
     let d = case.diameter;
     let h = d / case.d_over_dx;
     let cells = BOUNCE_BOX.map(|l| (l * case.d_over_dx).round() as usize);
-    let grid = Grid::new(cells, h)?
-        .with_ghost_layers(ForcingParams::default().kernel.ghost_layers())?;
+    let grid =
+        Grid::new(cells, h)?.with_ghost_layers(ForcingParams::default().kernel.ghost_layers())?;
     let lengths = grid.lengths();
     let bcs = BoundaryConditions::periodic().with_both(Axis::Z, VelocityBc::no_slip());
     let (diffusion, time_step) =
@@ -410,7 +410,8 @@ pub fn bounce(case: &BounceCase, mut progress: impl FnMut(f64, f64)) -> Result<B
         e_dry: case.contacts.material.restitution,
         e_eff: u_rebound_max / case.speed,
         e_impact: impact.map_or(0.0, |c| u_rebound_max / c.impact_normal_velocity),
-        st_impact: impact.map(|c| case.density * c.impact_normal_velocity * d / (9.0 * case.viscosity)),
+        st_impact: impact
+            .map(|c| case.density * c.impact_normal_velocity * d / (9.0 * case.viscosity)),
         u_rebound_max,
         max_rebound_gap: max_rebound_gap / d,
         min_gap: min_gap / d,

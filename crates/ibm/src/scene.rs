@@ -268,10 +268,22 @@ impl BodySpec {
         match (self.motion.unwrap_or(MotionSpec::Prescribed), self.density) {
             (MotionSpec::Prescribed, None) => {
                 let given = [
-                    ("bodies.fixed_position", self.fixed_position.map(|f| f.to_string())),
-                    ("bodies.fixed_rotation", self.fixed_rotation.map(|f| f.to_string())),
-                    ("bodies.release_time", self.release_time.map(|t| t.to_string())),
-                    ("bodies.release_gap", self.release_gap.map(|g| g.to_string())),
+                    (
+                        "bodies.fixed_position",
+                        self.fixed_position.map(|f| f.to_string()),
+                    ),
+                    (
+                        "bodies.fixed_rotation",
+                        self.fixed_rotation.map(|f| f.to_string()),
+                    ),
+                    (
+                        "bodies.release_time",
+                        self.release_time.map(|t| t.to_string()),
+                    ),
+                    (
+                        "bodies.release_gap",
+                        self.release_gap.map(|g| g.to_string()),
+                    ),
                 ];
                 for (key, given) in given {
                     if let Some(f) = given {
@@ -677,14 +689,16 @@ impl Scene {
     fn couette_walls(&self, bcs: &BoundaryConditions) -> Result<(Axis, [f64; 3], [f64; 3])> {
         let pairs: Vec<_> = Axis::ALL
             .into_iter()
-            .filter_map(|axis| match (bcs.face(axis, Side::Low), bcs.face(axis, Side::High)) {
-                (VelocityBc::Wall { velocity: low }, VelocityBc::Wall { velocity: high })
-                    if low != high =>
-                {
-                    Some((axis, *low, *high))
-                }
-                _ => None,
-            })
+            .filter_map(
+                |axis| match (bcs.face(axis, Side::Low), bcs.face(axis, Side::High)) {
+                    (VelocityBc::Wall { velocity: low }, VelocityBc::Wall { velocity: high })
+                        if low != high =>
+                    {
+                        Some((axis, *low, *high))
+                    }
+                    _ => None,
+                },
+            )
             .collect();
         match pairs.as_slice() {
             [one] => Ok(*one),

@@ -218,13 +218,25 @@ impl CollisionLog {
                 let n = d.map(|x| x / r);
                 let relative = [0, 1, 2].map(|a| p.velocity[i][a] - p.velocity[j][a]);
                 let gap = r - p.radius[i] - p.radius[j];
-                self.touch(time, body_of[i], Partner::Body(body_of[j]), gap, -dot(relative, n));
+                self.touch(
+                    time,
+                    body_of[i],
+                    Partner::Body(body_of[j]),
+                    gap,
+                    -dot(relative, n),
+                );
             }
             for (wall, name) in walls.iter().zip(wall_names) {
                 let offset = [0, 1, 2].map(|a| p.position[i][a] - wall.point[a]);
                 let gap = dot(offset, wall.normal) - p.radius[i];
                 let relative = [0, 1, 2].map(|a| p.velocity[i][a] - wall.velocity[a]);
-                self.touch(time, body_of[i], Partner::Wall(name), gap, -dot(relative, wall.normal));
+                self.touch(
+                    time,
+                    body_of[i],
+                    Partner::Wall(name),
+                    gap,
+                    -dot(relative, wall.normal),
+                );
             }
         }
     }
@@ -259,7 +271,12 @@ impl Contacts {
             }
             let faces = [
                 (Side::Low, 0.0, 1.0, ["x_low", "y_low", "z_low"][a]),
-                (Side::High, lengths[a], -1.0, ["x_high", "y_high", "z_high"][a]),
+                (
+                    Side::High,
+                    lengths[a],
+                    -1.0,
+                    ["x_high", "y_high", "z_high"][a],
+                ),
             ];
             for (side, at, inward, name) in faces {
                 if let VelocityBc::Wall { velocity } = *bcs.face(axis, side) {
