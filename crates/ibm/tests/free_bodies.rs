@@ -252,3 +252,63 @@ fn a_sphere_released_on_the_floor_rests_there() {
     assert!(gap < 0.0 && gap > -0.1 * h * 1.01, "gap {gap} (h = {h})");
     assert!(b.velocity.iter().all(|v| v.abs() < 1e-3), "{b:?}");
 }
+
+/// A real (Hertz–Mindlin, E = 1e8 Pa) contact between two heavy spheres (ρ_p/ρ_f = 50, so
+/// the fluid's load over the short contact is small) is resolved by `dem` sub-steps inside
+/// one fluid step: its duration matches a dry `dem::collide` impact of the same spheres at
+/// the logged approach speed within 10 % (the log samples once per sub-step, at least 20
+/// per contact, so 5 %, and the held fluid load the rest), far shorter than the fluid step.
+#[test]
+fn a_real_contact_is_resolved_within_a_fluid_step() {
+    use ibm::immersed::contacts::{ContactMode, Partner};
+    let l = 16.0 / 6.0;
+    let defaults = ContactParams::default();
+    let contacts = ContactParams {
+        mode: ContactMode::Real,
+        lubrication: false,
+        material: dem::Material {
+            young: 1e8,
+            ..defaults.material
+        },
+        ..defaults
+    };
+    let bodies = vec![
+        sphere([0.5 * l - 0.55, 1.3, 1.3], Motion::free(50.0)).with_velocity([0.5, 0.0, 0.0]),
+        sphere([0.5 * l + 0.55, 1.3, 1.3], Motion::free(50.0)).with_velocity([-0.5, 0.0, 0.0]),
+    ];
+    let mut fluid = periodic_flow(bodies, [0.0; 3], Some(contacts));
+    let collision = loop {
+        fluid.step().unwrap();
+        let log = fluid.immersed().unwrap().collisions().unwrap();
+        if let Some(c) = log.collisions.first().filter(|c| c.end.is_some()) {
+            break *c;
+        }
+        assert!(fluid.time() < 1.0, "no collision by t = 1");
+    };
+    assert_eq!(collision.partner, Partner::Body(1));
+    let duration = collision.end.unwrap() - collision.start;
+    let dry = dem::collide::run(&dem::collide::Impact {
+        radius: 0.5,
+        material: dem::Material {
+            density: 50.0,
+            ..contacts.material
+        },
+        wall: false,
+        wall_material: None,
+        contact: contacts.model,
+        speed: collision.impact_normal_velocity,
+        angle_deg: 0.0,
+        conduction: None,
+        temperatures: (300.0, 300.0),
+        time_step: None,
+    })
+    .unwrap();
+    assert!(
+        (duration / dry.contact_time - 1.0).abs() < 0.1,
+        "resolved {duration} s, dry {} s",
+        dry.contact_time
+    );
+    assert!(duration < 0.02, "the contact ({duration} s) outlasted the fluid step");
+    let b = fluid.immersed().unwrap().bodies();
+    assert!(b[0].velocity[0] < 0.0 && b[1].velocity[0] > 0.0, "no rebound: {b:?}");
+}
