@@ -308,7 +308,13 @@ fn a_real_contact_is_resolved_within_a_fluid_step() {
         "resolved {duration} s, dry {} s",
         dry.contact_time
     );
-    assert!(duration < 0.02, "the contact ({duration} s) outlasted the fluid step");
+    assert!(
+        duration < 0.02,
+        "the contact ({duration} s) outlasted the fluid step"
+    );
     let b = fluid.immersed().unwrap().bodies();
-    assert!(b[0].velocity[0] < 0.0 && b[1].velocity[0] > 0.0, "no rebound: {b:?}");
+    assert!(
+        b[0].velocity[0] < 0.0 && b[1].velocity[0] > 0.0,
+        "no rebound: {b:?}"
+    );
 }

@@ -1,0 +1,328 @@
+//! Stencils of the regularised delta kernel on the staggered grid: which nodes a point
+//! at x reaches for a field at a given location and with what weights (wrapped on periodic
+//! axes, renormalised near bounded faces), the interpolation and spreading operators built
+//! on them, and the per-body cached stencils the forcing uses.
+
+use super::kernel::Kernel;
+use crate::field::Field;
+use crate::grid::{Grid, Location};
+
+/// Cached stencils of one body and one velocity component.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Stencils {
+    pub(crate) nodes: usize,
+    pub(crate) offsets: Vec<usize>,
+    pub(crate) weights: Vec<f64>,
+}
+
+impl Stencils {
+    pub(crate) fn interpolate(&self, data: &[f64], marker: usize) -> f64 {
+        let r = marker * self.nodes..(marker + 1) * self.nodes;
+        self.offsets[r.clone()]
+            .iter()
+            .zip(&self.weights[r])
+            .map(|(&o, &w)| w * data[o])
+            .sum()
+    }
+    pub(crate) fn spread(&self, data: &mut [f64], marker: usize, amount: f64) {
+        let r = marker * self.nodes..(marker + 1) * self.nodes;
+        for (&o, &w) in self.offsets[r.clone()].iter().zip(&self.weights[r]) {
+            data[o] += amount * w;
+        }
+    }
+}
+
+/// The stencil of a point for a field at `location`: first node index and weights per
+/// axis. On a periodic axis indices wrap. On a bounded axis the nodes that are not
+/// unknowns of the field (beyond the boundary, or on a boundary face where the normal
+/// component is prescribed) get zero weight and the remaining 1-D weights are rescaled to
+/// sum to one: the renormalised near-wall kernel, which keeps the partition of unity
+/// (interpolation of a constant and the total spread force are exact) and, because
+/// interpolation and spreading share the weights, their adjointness; the first moment is
+/// only approximate within 1.5 cells of the boundary. `None` if no node remains or the
+/// window leaves the ghost layers.
+pub(crate) fn stencil(
+    grid: &Grid,
+    kernel: Kernel,
+    location: Location,
+    x: [f64; 3],
+    periodic: [bool; 3],
+) -> Option<[(isize, [f64; 4]); 3]> {
+    let mut out = [(0isize, [0.0; 4]); 3];
+    for a in 0..3 {
+        if grid.n[a] == 1 {
+            // A flat (2-D) direction: all weight on the single layer.
+            out[a] = (0, [1.0, 0.0, 0.0, 0.0]);
+            continue;
+        }
+        let normal = matches!(location, Location::Face(f) if f.index() == a);
+        let offset = if normal { 1.0 } else { 0.5 };
+        let s = (x[a] - grid.origin[a]) / grid.h - offset;
+        let (first, mut w) = kernel.stencil(s);
+        if !periodic[a] {
+            let g = grid.ghost as isize;
+            if first < -g || first + kernel.width() as isize > grid.n[a] as isize + g {
+                return None;
+            }
+            // Unknowns: faces 0 ..= n − 2 of the normal component, cells 0 ..= n − 1.
+            let last = grid.n[a] as isize - if normal { 2 } else { 1 };
+            for (k, wk) in w.iter_mut().enumerate() {
+                if !(0..=last).contains(&(first + k as isize)) {
+                    *wk = 0.0;
+                }
+            }
+            let total: f64 = w.iter().sum();
+            if !(total > 1e-3) {
+                return None;
+            }
+            w.iter_mut().for_each(|wk| *wk /= total);
+        }
+        out[a] = (first, w);
+    }
+    Some(out)
+}
+
+/// The index of a (possibly wrapped) stencil node.
+fn wrap(i: isize, n: usize, periodic: bool) -> isize {
+    if periodic {
+        i.rem_euclid(n as isize)
+    } else {
+        i
+    }
+}
+
+/// Visit the stencil nodes of the point `x`: `f(i, j, k, weight)`.
+pub(crate) fn for_each_node(
+    grid: &Grid,
+    kernel: Kernel,
+    location: Location,
+    x: [f64; 3],
+    periodic: [bool; 3],
+    mut f: impl FnMut(isize, isize, isize, f64),
+) -> Option<()> {
+    let st = stencil(grid, kernel, location, x, periodic)?;
+    let w = [0, 1, 2].map(|a| if grid.n[a] == 1 { 1 } else { kernel.width() });
+    for c in 0..w[2] {
+        let k = wrap(st[2].0 + c as isize, grid.n[2], periodic[2]);
+        for b in 0..w[1] {
+            let j = wrap(st[1].0 + b as isize, grid.n[1], periodic[1]);
+            let wjk = st[1].1[b] * st[2].1[c];
+            for a in 0..w[0] {
+                f(
+                    wrap(st[0].0 + a as isize, grid.n[0], periodic[0]),
+                    j,
+                    k,
+                    st[0].1[a] * wjk,
+                );
+            }
+        }
+    }
+    Some(())
+}
+
+/// Kernel-weighted value of `field` (at `location`) at the point `x` (m).
+pub fn interpolate(
+    grid: &Grid,
+    kernel: Kernel,
+    field: &Field,
+    location: Location,
+    x: [f64; 3],
+    periodic: [bool; 3],
+) -> Option<f64> {
+    let mut sum = 0.0;
+    for_each_node(grid, kernel, location, x, periodic, |i, j, k, w| {
+        sum += w * field.at(i, j, k)
+    })?;
+    Some(sum)
+}
+
+/// Spread a point quantity: `field += value · ΔV / h³ · δ_h(x − x_ijk)` — the adjoint of
+/// [`interpolate`] in the inner products Σ_l ΔV_l (·) and Σ_ijk h³ (·).
+#[allow(clippy::too_many_arguments)]
+pub fn spread(
+    grid: &Grid,
+    kernel: Kernel,
+    field: &mut Field,
+    location: Location,
+    x: [f64; 3],
+    value: f64,
+    volume: f64,
+    periodic: [bool; 3],
+) -> Option<()> {
+    let scale = value * volume / grid.h.powi(3);
+    for_each_node(grid, kernel, location, x, periodic, |i, j, k, w| {
+        let o = field.idx(i, j, k);
+        field.data_mut()[o] += scale * w;
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Axis;
+    use crate::immersed::markers;
+
+    /// ⟨I u, F⟩ = ⟨u, S F⟩ to round-off, for markers straddling the periodic boundary, on
+    /// every staggered component and for both kernels; constants and linear fields are
+    /// interpolated exactly.
+    #[test]
+    fn interpolation_and_spreading_are_adjoint_and_exact_for_linear_fields() {
+        let grid = Grid::new([12, 10, 8], 0.1)
+            .unwrap()
+            .with_ghost_layers(3)
+            .unwrap();
+        let periodic = [true; 3];
+        let markers = markers::sphere(0.35, grid.h, 0.3);
+        // Centre near a corner: the stencils wrap across three periodic faces.
+        let centre = [0.05, 0.97, 0.02];
+        for kernel in [Kernel::Roma3, Kernel::Peskin4] {
+            for location in [
+                Location::Centre,
+                Location::Face(Axis::X),
+                Location::Face(Axis::Y),
+                Location::Face(Axis::Z),
+            ] {
+                let mut u = Field::zeros(&grid);
+                u.set_interior(|i, j, k| ((i * 7 + j * 3 + k * 5) % 11) as f64 - 4.0);
+                let mut spread_field = Field::zeros(&grid);
+                let mut lhs = 0.0;
+                for (l, o) in markers.offsets.iter().enumerate() {
+                    let x = [centre[0] + o[0], centre[1] + o[1], centre[2] + o[2]];
+                    let f = (l % 5) as f64 - 1.7;
+                    lhs += interpolate(&grid, kernel, &u, location, x, periodic).unwrap()
+                        * f
+                        * markers.volume;
+                    spread(
+                        &grid,
+                        kernel,
+                        &mut spread_field,
+                        location,
+                        x,
+                        f,
+                        markers.volume,
+                        periodic,
+                    )
+                    .unwrap();
+                }
+                let rhs = u.reduce_interior(
+                    0.0,
+                    |v, [i, j, k]| v * spread_field.at(i as isize, j as isize, k as isize),
+                    |a, b| a + b,
+                ) * grid.h.powi(3);
+                assert!(
+                    (lhs - rhs).abs() < 1e-12 * lhs.abs().max(1.0),
+                    "{kernel:?} {location:?}: {lhs} vs {rhs}"
+                );
+                // Exact for a linear field (away from the periodic seam).
+                let mut lin = Field::zeros(&grid);
+                lin.set_interior(|i, j, k| {
+                    let x = grid.position(location, i, j, k);
+                    2.0 + 3.0 * x[0] - x[1] + 0.5 * x[2]
+                });
+                let x = [0.6, 0.5, 0.4];
+                let v = interpolate(&grid, kernel, &lin, location, x, periodic).unwrap();
+                assert!(
+                    (v - (2.0 + 1.8 - 0.5 + 0.2)).abs() < 1e-12,
+                    "{kernel:?} {location:?}: {v}"
+                );
+            }
+        }
+    }
+
+    /// Near a bounded face the renormalised kernel still sums to one, spreading and
+    /// interpolation stay adjoint, and no weight lands on a non-unknown node.
+    #[test]
+    fn renormalised_kernel_near_a_wall() {
+        let grid = Grid::new([10, 8, 12], 0.1)
+            .unwrap()
+            .with_ghost_layers(3)
+            .unwrap();
+        let periodic = [true, true, false];
+        for kernel in [Kernel::Roma3, Kernel::Peskin4] {
+            for location in [
+                Location::Centre,
+                Location::Face(Axis::X),
+                Location::Face(Axis::Z),
+            ] {
+                for z in [0.01, 0.04, 0.07, 0.12, 1.13, 1.19] {
+                    let x = [0.43, 0.37, z];
+                    let mut sum = 0.0;
+                    for_each_node(&grid, kernel, location, x, periodic, |_, _, k, w| {
+                        sum += w;
+                        let last = if location == Location::Face(Axis::Z) {
+                            10
+                        } else {
+                            11
+                        };
+                        assert!(
+                            w == 0.0 || (0..=last).contains(&k),
+                            "{kernel:?} {location:?} z {z}: node k = {k}"
+                        );
+                    })
+                    .unwrap();
+                    assert!(
+                        (sum - 1.0).abs() < 1e-14,
+                        "{kernel:?} {location:?} z {z}: {sum}"
+                    );
+                    let mut u = Field::zeros(&grid);
+                    u.set_interior(|i, j, k| (i + 2 * j + 3 * k) as f64 * 0.1 - 1.0);
+                    let mut spread_field = Field::zeros(&grid);
+                    spread(
+                        &grid,
+                        kernel,
+                        &mut spread_field,
+                        location,
+                        x,
+                        1.3,
+                        0.002,
+                        periodic,
+                    )
+                    .unwrap();
+                    let lhs = interpolate(&grid, kernel, &u, location, x, periodic).unwrap()
+                        * 1.3
+                        * 0.002;
+                    let rhs = u.reduce_interior(
+                        0.0,
+                        |v, [i, j, k]| v * spread_field.at(i as isize, j as isize, k as isize),
+                        |a, b| a + b,
+                    ) * grid.h.powi(3);
+                    assert!(
+                        (lhs - rhs).abs() < 1e-14,
+                        "{kernel:?} {location:?} z {z}: {lhs} vs {rhs}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Spreading a unit force conserves its integral (partition of unity).
+    #[test]
+    fn spreading_conserves_the_total() {
+        let grid = Grid::new([10, 10, 10], 0.2).unwrap();
+        let mut f = Field::zeros(&grid);
+        spread(
+            &grid,
+            Kernel::Roma3,
+            &mut f,
+            Location::Face(Axis::X),
+            [0.03, 1.13, 1.97],
+            2.5,
+            0.01,
+            [true; 3],
+        )
+        .unwrap();
+        assert!((f.sum() * grid.h.powi(3) - 2.5 * 0.01).abs() < 1e-15);
+        // Off a bounded axis beyond the ghost layers: refused, not clipped.
+        assert!(spread(
+            &grid,
+            Kernel::Peskin4,
+            &mut f,
+            Location::Centre,
+            [-0.5, 1.0, 1.0],
+            1.0,
+            1.0,
+            [false, true, true]
+        )
+        .is_none());
+    }
+}
