@@ -19,6 +19,9 @@ fn scene_text(max_steps: u64, directory: &Path, vtk_every: u64) -> String {
 const FREE_BODY: &str = "motion = \"free\"\ndensity = 1.0\nfixed_position = true\n";
 /// A free sphere, launched against the stream and carried by it.
 const FREE_MOVING_BODY: &str = "motion = \"free\"\ndensity = 1.5\nvelocity = [-0.2, 0.1, 0.0]\n";
+/// A free sphere driven at the free-slip floor y = 0 and released 1 m before it (after
+/// about 8 steps, before the checkpoint at 10), with contacts.
+const RELEASED_BODY: &str = "motion = \"free\"\ndensity = 1.5\nvelocity = [0.0, -0.5, 0.0]\nrelease_gap = 1.0\n[contacts]\n";
 
 /// [`scene_text`] with extra keys for the body.
 fn scene_with_body(max_steps: u64, directory: &Path, vtk_every: u64, body: &str) -> String {
@@ -60,6 +63,7 @@ fn restart_from_a_checkpoint_reproduces_a_continuous_run() {
         ("restart", ""),
         ("restart-free", FREE_BODY),
         ("restart-free-moving", FREE_MOVING_BODY),
+        ("restart-released", RELEASED_BODY),
     ] {
         let base = scratch(name);
         let (a, b) = (base.join("continuous"), base.join("split"));
@@ -95,7 +99,11 @@ fn restart_from_a_checkpoint_reproduces_a_continuous_run() {
         if !body.is_empty() {
             let header =
                 String::from_utf8_lossy(&fields(&continuous.checkpoint)[..400]).to_string();
-            for key in [" spin0=", " centre0=", " velocity0="] {
+            let mut keys = vec![" spin0=", " centre0=", " velocity0="];
+            if body.contains("release_gap") {
+                keys.push(" released0=1");
+            }
+            for key in keys {
                 assert!(
                     header.contains(key),
                     "the free body's {key} is checkpointed: {header}"

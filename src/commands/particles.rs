@@ -36,10 +36,11 @@ pub enum ParticleCommand {
         /// (Schiller–Naumann) terminal speed.
         #[arg(long)]
         end_time: Option<f64>,
-        /// Crank–Nicolson Fourier number νΔt/h² (default 1); 0 for explicit diffusion at
-        /// its stability limit.
-        #[arg(long, default_value_t = 1.0)]
-        fourier: f64,
+        /// Crank–Nicolson Fourier number νΔt/h²; 0 for explicit diffusion at its
+        /// stability limit. Default 1 at D/h ≥ 6, explicit below (Crank–Nicolson with a
+        /// sphere free to spin diverges on coarser grids).
+        #[arg(long)]
+        fourier: Option<f64>,
         /// Contact mode with the floor: stretched (over 8 fluid steps, Costa et al. 2015)
         /// or real (Hertz–Mindlin, E = 1e7 Pa, resolved by sub-steps).
         #[arg(long, value_enum, default_value = "stretched")]
@@ -156,10 +157,15 @@ pub fn run(command: ParticleCommand) -> CliResult {
                 gap,
                 d_over_dx,
                 end_time,
-                stepping: if fourier == 0.0 {
-                    ViscousStepping::Explicit
-                } else {
-                    ViscousStepping::CrankNicolson { fourier }
+                stepping: match fourier {
+                    Some(0.0) => ViscousStepping::Explicit,
+                    Some(fourier) => ViscousStepping::CrankNicolson { fourier },
+                    None if d_over_dx
+                        < ibm::immersed::MIN_D_OVER_DX_FREE_ROTATION_CRANK_NICOLSON =>
+                    {
+                        ViscousStepping::Explicit
+                    }
+                    None => ViscousStepping::CrankNicolson { fourier: 1.0 },
                 },
                 contacts: contacts(collision, restitution_dry, true),
                 ..ibm::particles::SettlingCase::ten_cate(fluid_density, viscosity, d_over_dx)

@@ -80,7 +80,7 @@ fn row(label: String, r: &SettlingReport, value: f64, criterion: Criterion) -> R
             "D/h {}, {} steps, {} contacts",
             r.d_over_dx, r.steps, r.contacts
         ))
-        .cells(r.cells.iter().product())
+        .cells(r.cells)
         .wall_s(r.wall_s)
 }
 
@@ -193,7 +193,7 @@ fn bounce_row(label: String, r: &BounceReport, value: f64, criterion: Criterion)
             r.contacts,
             if r.lubrication { "on" } else { "off" }
         ))
-        .cells(r.cells.iter().product())
+        .cells(r.cells)
         .wall_s(r.wall_s)
 }
 

@@ -60,7 +60,7 @@ impl Lubrication {
                 range,
                 self.roughness,
                 0.2,
-                "eps_sigma < eps_Delta <= 0.2 (within the Verlet skin)",
+                "eps_sigma < eps_Delta <= 0.2",
             )?;
         }
         Ok(())

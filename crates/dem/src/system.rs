@@ -369,6 +369,15 @@ impl DemSystem {
         Ok(())
     }
 
+    /// Re-evaluate the forces at the current positions and velocities (set from outside)
+    /// without advancing: the next step's first half kick then uses them. Contact
+    /// histories are not advanced (the evaluation takes no time).
+    pub fn refresh_forces(&mut self) {
+        if self.initialised {
+            self.compute_forces(0.0);
+        }
+    }
+
     /// The contact time scale Δt is limited by (s): the Rayleigh time for Hertz–Mindlin,
     /// the contact duration of a linear spring (available after initialisation).
     pub fn contact_time_scale(&self) -> f64 {
@@ -524,19 +533,6 @@ impl DemSystem {
                     .cloned()
                     .fold(f64::INFINITY, f64::min);
         }
-        if let Some(l) = &self.params.lubrication {
-            let largest = self.particles.radius.iter().cloned().fold(0.0, f64::max);
-            if l.range_pair * largest > self.params.skin {
-                return Err(Error::InvalidParameter {
-                    name: "skin",
-                    value: self.params.skin,
-                    allowed: format!(
-                        ">= the lubrication range of the largest pair, {:.3e} m",
-                        l.range_pair * largest
-                    ),
-                });
-            }
-        }
         self.wall_state = vec![ContactState::default(); n * self.walls.len()];
         self.force = vec![[0.0; 3]; n];
         self.torque = vec![[0.0; 3]; n];
@@ -586,16 +582,21 @@ impl DemSystem {
         Ok(())
     }
 
-    fn conduction_range(&self) -> f64 {
-        // Rong–Horio acts through the gap, out to a fluid lens of 1.2 R_max.
-        match self.params.conduction {
+    /// How far beyond touching (a fraction of r_i + r_j) the neighbour lists reach: the
+    /// gap of conduction through the fluid lens, and of lubrication (its sphere–sphere
+    /// range ε_Δ 2R* is at most ε_Δ (r_i + r_j)/2), so that no pair within either range is
+    /// missed between two rebuilds.
+    fn list_extra_range(&self) -> f64 {
+        let conduction: f64 = match self.params.conduction {
             Some(ConductionModel::RongHorio { .. }) => 0.2,
             _ => 0.0,
-        }
+        };
+        let lubrication = self.params.lubrication.map_or(0.0, |l| 0.5 * l.range_pair);
+        conduction.max(lubrication)
     }
 
     fn rebuild_list(&mut self) {
-        let range = self.conduction_range();
+        let range = self.list_extra_range();
         self.list.build(
             &self.particles.position,
             &self.particles.radius,

@@ -53,7 +53,7 @@ pub enum Release {
     Immediately,
     /// At this time (s).
     AtTime(f64),
-    /// When its surface comes within this gap (m) of a no-slip face of the box.
+    /// When its surface comes within this gap (m) of a bounded face of the box.
     AtWallGap(f64),
 }
 

@@ -424,6 +424,9 @@ impl Fluid {
     /// Their kernel stencils wrap on periodic axes and must stay clear of every other
     /// boundary (see `ImmersedBoundaries::attach`).
     pub fn set_immersed(&mut self, mut immersed: ImmersedBoundaries) -> Result<()> {
+        if self.params.diffusion == Diffusion::CrankNicolson {
+            immersed.check_free_rotation_resolution(self.grid.h)?;
+        }
         immersed.attach(&self.grid, &self.bcs)?;
         self.immersed = Some(immersed);
         Ok(())
@@ -854,6 +857,9 @@ impl Fluid {
                 / h
         });
         let rate = fluid_rate.max(body_rate);
+        let coupling_limit = self.immersed.as_ref().map_or(f64::INFINITY, |ib| {
+            ib.free_body_time_limit(self.params.density, self.params.viscosity)
+        });
         let explicit = self.params.diffusion == Diffusion::Explicit;
         let fourier_max = fourier_limit(&self.grid);
         let dt = match self.params.time_step {
@@ -862,7 +868,7 @@ impl Fluid {
                 fourier,
                 max_dt,
             } => {
-                let mut dt = max_dt;
+                let mut dt = max_dt.min(coupling_limit);
                 if rate > 0.0 {
                     dt = dt.min(cfl / rate);
                 }
@@ -879,6 +885,18 @@ impl Fluid {
                 dt
             }
             TimeStepControl::Fixed(dt) => {
+                if dt > coupling_limit {
+                    return Err(Error::UnstableTimeStep {
+                        step: self.steps,
+                        dt,
+                        limit: coupling_limit,
+                        limit_name: "free-body response (explicit fluid–body coupling)",
+                        detail: format!(
+                            "Δt > {} of the shortest free body's response time (ρ_p + ρ_f/2) D²/(18μ)",
+                            crate::immersed::RESPONSE_TIME_FRACTION
+                        ),
+                    });
+                }
                 if dt * rate > CFL_LIMIT {
                     return Err(Error::UnstableTimeStep {
                         step: self.steps,

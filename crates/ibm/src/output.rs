@@ -45,6 +45,10 @@ impl Fluid {
             ] {
                 write!(w, " {key}{b}={:e},{:e},{:e}", v[0], v[1], v[2]).map_err(|e| io(path, e))?;
             }
+            let ib = self.immersed.as_ref().expect("free bodies are immersed");
+            if ib.bodies()[b].motion.is_driven() {
+                write!(w, " released{b}=1").map_err(|e| io(path, e))?;
+            }
         }
         let inside = self
             .immersed
@@ -367,15 +371,30 @@ pub fn write_bodies_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
 
 /// The collision log as CSV: body, partner (`body N` or the wall's face), start and end
 /// (s; empty while in contact), impact normal velocity (m/s), largest overlap (m).
-pub fn write_collisions(path: &Path, log: &crate::immersed::contacts::CollisionLog) -> Result<()> {
+/// `append` (after a restart) adds the log's rows to an existing file; a contact in
+/// progress at the restart then appears twice, its second row starting at the restart.
+pub fn write_collisions(
+    path: &Path,
+    log: &crate::immersed::contacts::CollisionLog,
+    append: bool,
+) -> Result<()> {
     use crate::immersed::contacts::Partner;
-    let file = std::fs::File::create(path).map_err(|e| io(path, e))?;
+    let exists = append && path.exists();
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(append)
+        .write(true)
+        .truncate(!append)
+        .open(path)
+        .map_err(|e| io(path, e))?;
     let mut w = BufWriter::new(file);
     let mut out = || -> std::io::Result<()> {
-        writeln!(
-            w,
-            "body,partner,start,end,impact_normal_velocity,max_overlap"
-        )?;
+        if !exists {
+            writeln!(
+                w,
+                "body,partner,start,end,impact_normal_velocity,max_overlap"
+            )?;
+        }
         for c in &log.collisions {
             let partner = match c.partner {
                 Partner::Body(b) => format!("body {b}"),

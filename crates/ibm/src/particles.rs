@@ -161,7 +161,9 @@ pub struct SettlingReport {
     pub end_time: f64,
     pub contacts: &'static str,
     pub diffusion: crate::Diffusion,
-    pub cells: [usize; 3],
+    /// Cells in all, and per axis.
+    pub cells: usize,
+    pub grid: [usize; 3],
     pub steps: u64,
     pub wall_s: f64,
 }
@@ -239,7 +241,8 @@ pub fn settling(case: &SettlingCase, mut progress: impl FnMut(f64, f64)) -> Resu
         end_time: fluid.time(),
         contacts: case.contacts.mode.name(),
         diffusion,
-        cells,
+        cells: cells.iter().product(),
+        grid: cells,
         steps: fluid.steps(),
         wall_s: start.elapsed().as_secs_f64(),
     })
@@ -303,9 +306,14 @@ pub struct BounceReport {
     pub impact_speed: f64,
     pub lubrication: bool,
     pub contacts: &'static str,
+    /// Whether Re ≤ 4 (D/h)², the bound the steady cases refuse beyond (the boundary
+    /// layer spans half a cell); a bounce beyond it runs, under-resolved.
+    pub boundary_layer_resolved: bool,
     pub trajectory: Trajectory,
     pub d_over_dx: f64,
-    pub cells: [usize; 3],
+    /// Cells in all, and per axis.
+    pub cells: usize,
+    pub grid: [usize; 3],
     pub steps: u64,
     pub wall_s: f64,
 }
@@ -324,8 +332,6 @@ impl BounceCase {
                 return Err(invalid(name, v, format!("a finite value > 0 {unit}")));
             }
         }
-        let re = self.fluid_density * self.speed * self.diameter / self.viscosity;
-        crate::resolution::check_re("re", re, self.d_over_dx, "D", false)?;
         if !(self.cfl > 0.0 && self.cfl <= crate::fluid::CFL_LIMIT) {
             return Err(invalid("cfl", self.cfl, "0 < CFL <= √3"));
         }
@@ -421,9 +427,12 @@ pub fn bounce(case: &BounceCase, mut progress: impl FnMut(f64, f64)) -> Result<B
         impact_speed: impact.map_or(0.0, |c| c.impact_normal_velocity),
         lubrication: case.contacts.lubrication,
         contacts: case.contacts.mode.name(),
+        boundary_layer_resolved: case.fluid_density * case.speed * d / case.viscosity
+            <= crate::resolution::max_resolved_re(case.d_over_dx),
         trajectory,
         d_over_dx: case.d_over_dx,
-        cells,
+        cells: cells.iter().product(),
+        grid: cells,
         steps: fluid.steps(),
         wall_s: start.elapsed().as_secs_f64(),
     })

@@ -390,12 +390,17 @@ impl ContactsSpec {
                 ))
             }
         };
-        if let (ContactMode::Stretched { .. }, Some(young)) = (mode, self.young.or(self.poisson)) {
-            return Err(invalid(
-                "contacts.young",
-                young,
-                "young and poisson only with mode = \"real\" (a stretched contact's stiffness follows from its duration)",
-            ));
+        for (key, given) in [
+            ("contacts.young", self.young),
+            ("contacts.poisson", self.poisson),
+        ] {
+            if let (ContactMode::Stretched { .. }, Some(v)) = (mode, given) {
+                return Err(invalid(
+                    key,
+                    v,
+                    "young and poisson only with mode = \"real\" (a stretched contact's stiffness follows from its duration)",
+                ));
+            }
         }
         let m = defaults.material;
         let params = ContactParams {
@@ -896,7 +901,11 @@ impl Scene {
             w.flush()?;
         }
         if let Some(log) = fluid.immersed().and_then(|ib| ib.collisions()) {
-            write_collisions(&out.directory.join("collisions.csv"), log)?;
+            write_collisions(
+                &out.directory.join("collisions.csv"),
+                log,
+                restart.is_some(),
+            )?;
         }
         fluid.save_checkpoint(&checkpoint)?;
         let loads = fluid

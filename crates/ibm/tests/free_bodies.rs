@@ -146,7 +146,10 @@ fn a_head_on_collision_is_symmetric() {
         ForcingParams::default(),
     )
     .unwrap()
-    .with_contacts(ContactParams::default())
+    .with_contacts(ContactParams {
+        lubrication: false,
+        ..ContactParams::default()
+    })
     .unwrap();
     // An even number of markers (30 at R_L/h = 4.7): the set is its own mirror image.
     assert_eq!(immersed.markers()[0].offsets.len() % 2, 0);
@@ -184,7 +187,8 @@ fn a_head_on_collision_is_symmetric() {
 
 /// The same collision in the middle of the box and across its periodic x faces (every
 /// body shifted by half the box, a whole number of cells) gives the same relative
-/// motion: minimum-image contacts and wrapped stencils.
+/// motion: minimum-image contacts and wrapped stencils (lubrication off, so that the
+/// spheres rebound).
 #[test]
 fn a_collision_across_a_periodic_face_equals_one_in_the_middle() {
     let l = 16.0 / 6.0;
@@ -194,7 +198,12 @@ fn a_collision_across_a_periodic_face_equals_one_in_the_middle() {
             sphere([x[0], 1.3, 1.4], Motion::free(3.0)).with_velocity([0.5, 0.05, 0.0]),
             sphere([x[1], 1.35, 1.4], Motion::free(3.0)).with_velocity([-0.5, 0.0, 0.0]),
         ];
-        let mut fluid = periodic_flow(bodies, [0.0; 3], Some(ContactParams::default()));
+        // Without lubrication: at St = ρ_p U D/(9μ) ≈ 3 it would stop them in the film.
+        let dry = ContactParams {
+            lubrication: false,
+            ..ContactParams::default()
+        };
+        let mut fluid = periodic_flow(bodies, [0.0; 3], Some(dry));
         for _ in 0..40 {
             fluid.step().unwrap();
         }

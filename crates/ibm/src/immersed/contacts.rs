@@ -21,7 +21,9 @@
 //!
 //! The bodies keep their own mass and moment of inertia (a disc's for 2-D cylinders, whose
 //! contacts are those of spheres of the same radius in the plane). Only free bodies
-//! collide; a free body touching a prescribed one is not handled.
+//! collide, with each other and with the no-slip and free-slip faces; a free body touching
+//! a prescribed one is not handled, and held free bodies (`fixed_position`,
+//! `fixed_rotation`) are refused with contacts.
 
 use super::{BodyLoads, FluidProperties, Stage};
 use crate::bc::{BoundaryConditions, VelocityBc};
@@ -244,7 +246,7 @@ impl CollisionLog {
 
 impl Contacts {
     /// Contacts for bodies in `grid`: the walls are the no-slip faces of `bcs` (moving
-    /// ones with their velocity), the periodic axes those of `bcs`.
+    /// ones with their velocity) and its free-slip faces, the periodic axes those of `bcs`.
     pub(crate) fn new(
         params: ContactParams,
         grid: &Grid,
@@ -279,7 +281,13 @@ impl Contacts {
                 ),
             ];
             for (side, at, inward, name) in faces {
-                if let VelocityBc::Wall { velocity } = *bcs.face(axis, side) {
+                // A free-slip face stops a body as a no-slip one does.
+                let velocity = match *bcs.face(axis, side) {
+                    VelocityBc::Wall { velocity } => Some(velocity),
+                    VelocityBc::FreeSlip => Some([0.0; 3]),
+                    _ => None,
+                };
+                if let Some(velocity) = velocity {
                     wall_names.push(name);
                     let (mut point, mut normal) = ([0.0; 3], [0.0; 3]);
                     point[a] = at;
@@ -293,6 +301,15 @@ impl Contacts {
                     });
                 }
             }
+        }
+        if let Some(b) = bodies.iter().position(|b| {
+            matches!(b.motion, Motion::Free { fixed_position, fixed_rotation, .. } if fixed_position || fixed_rotation)
+        }) {
+            return Err(invalid(
+                "contacts",
+                format!("on, with free body {b} held (fixed_position or fixed_rotation)"),
+                "no held free bodies with contacts (in a contact a held body would recoil as a free one)",
+            ));
         }
         let body_of = (0..bodies.len())
             .filter(|&b| bodies[b].motion.is_free())
@@ -447,7 +464,10 @@ impl Contacts {
         for (b, body) in bodies.iter().enumerate() {
             if let Some(i) = self.particle_of[b] {
                 let p = &mut system.particles;
-                p.position[i] = [0, 1, 2].map(|a| body.centre[a] - self.origin[a]);
+                p.position[i] = [0, 1, 2].map(|a| {
+                    let x = body.centre[a] - self.origin[a];
+                    self.periodic[a].map_or(x, |l| x.rem_euclid(l))
+                });
                 p.velocity[i] = body.velocity;
                 p.angular_velocity[i] = body.angular_velocity;
                 system.set_held_loads(i, held[b].force, held[b].torque);
@@ -459,6 +479,9 @@ impl Contacts {
             .min(system.lubrication_time_scale());
         let substeps = ((stage.length * per_scale / scale).ceil() as usize).max(1);
         let sub_dt = stage.length / substeps as f64;
+        // Forces at the state just set, the new held loads and the current velocities: a
+        // restart rebuilds exactly this.
+        system.refresh_forces();
         let start = stage.end - stage.length;
         for s in 0..substeps {
             system.advance(sub_dt, 1)?;
@@ -471,6 +494,7 @@ impl Contacts {
                 &self.body_of,
             );
         }
+        system.check_finite()?;
         for (b, body) in bodies.iter_mut().enumerate() {
             let (
                 Some(i),

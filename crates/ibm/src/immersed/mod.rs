@@ -29,6 +29,7 @@ mod motion;
 mod stencil;
 
 pub(crate) use motion::{FluidProperties, Stage};
+pub use motion::{MIN_D_OVER_DX_FREE_ROTATION_CRANK_NICOLSON, RESPONSE_TIME_FRACTION};
 use stencil::{for_each_node, Stencils};
 pub use stencil::{interpolate, spread};
 
@@ -113,7 +114,7 @@ pub struct ImmersedBoundaries {
     anchors: Vec<([f64; 3], f64)>,
     /// Per body, per component: the faces inside the body as (offset, volume-fraction ×
     /// cell volume, position relative to the centre), for the internal momentum.
-    interior: Vec<[Vec<(usize, f64, [f64; 3])>; 3]>,
+    interior: Vec<Interior>,
     /// Fluid momentum and angular momentum per unit density inside each body at the start
     /// of the current step (None until measured, and after the velocity is replaced).
     internal_momentum: Option<Vec<([f64; 3], [f64; 3])>>,
@@ -150,6 +151,19 @@ impl ImmersedBoundaries {
         }
         let lengths = grid.lengths();
         let mut markers = Vec::new();
+        // A release at or before the start is no release.
+        let mut bodies = bodies;
+        for body in &mut bodies {
+            if let Motion::Free {
+                release: Release::AtTime(t),
+                ..
+            } = body.motion
+            {
+                if t <= 0.0 {
+                    body.motion = body.motion.released(Release::Immediately);
+                }
+            }
+        }
         for (b, body) in bodies.iter().enumerate() {
             check_kinematics(grid, b, &body.kinematics())?;
             check_motion(b, body)?;
@@ -268,6 +282,24 @@ impl ImmersedBoundaries {
     ) -> Result<()> {
         let periodic = Axis::ALL.map(|a| bcs.is_periodic(a));
         self.check_overlaps(grid, periodic)?;
+        let bounded = (0..3).any(|a| !periodic[a] && grid.n[a] > 1);
+        if let Some(b) = self.bodies.iter().position(|b| {
+            matches!(
+                b.motion,
+                Motion::Free {
+                    release: Release::AtWallGap(_),
+                    ..
+                }
+            )
+        }) {
+            if !bounded {
+                return Err(invalid(
+                    "body release_gap",
+                    format!("given for body {b} in a box without bounded faces"),
+                    "a box with a bounded face to approach (or release_time)",
+                ));
+            }
+        }
         self.contacts = match self.contact_params {
             Some(params) => Some(contacts::Contacts::new(params, grid, bcs, &self.bodies)?),
             None => None,
@@ -720,14 +752,20 @@ impl ImmersedBoundaries {
     }
 }
 
-/// Fluid momentum and angular momentum per unit density over a body's interior faces
-/// (offset, volume-fraction weight, position relative to the centre) per component.
-fn momentum_inside(
-    faces: &[Vec<(usize, f64, [f64; 3])>; 3],
-    velocity: &[Field; 3],
-) -> ([f64; 3], [f64; 3]) {
+/// The faces inside a body, for the fluid momentum it holds (see `interior_faces`).
+#[derive(Clone, Debug, Default)]
+struct Interior {
+    /// Per component: (offset, volume-fraction weight, position relative to the centre).
+    faces: [Vec<(usize, f64, [f64; 3])>; 3],
+    /// Per axis, the exact moment of inertia of the body's volume over the one the
+    /// weights give (1 where the discrete one vanishes, the in-plane axes of a disc).
+    angular_scale: [f64; 3],
+}
+
+/// Fluid momentum and angular momentum per unit density inside a body.
+fn momentum_inside(interior: &Interior, velocity: &[Field; 3]) -> ([f64; 3], [f64; 3]) {
     let (mut p, mut l) = ([0.0; 3], [0.0; 3]);
-    for (c, list) in faces.iter().enumerate() {
+    for (c, list) in interior.faces.iter().enumerate() {
         let data = velocity[c].data();
         for &(o, w, r) in list {
             let mut m = [0.0; 3];
@@ -737,6 +775,9 @@ fn momentum_inside(
             l[1] += r[2] * m[0] - r[0] * m[2];
             l[2] += r[0] * m[1] - r[1] * m[0];
         }
+    }
+    for a in 0..3 {
+        l[a] *= interior.angular_scale[a];
     }
     (p, l)
 }
@@ -834,16 +875,15 @@ fn check_kinematics(grid: &Grid, b: usize, k: &Kinematics) -> Result<()> {
 /// weights of each component are rescaled to sum to the body's exact volume: the raw sum
 /// jitters by about 0.1 % as a body moves over the grid, which in ρ_f d/dt ∫u dV would
 /// shake a free body at that size every step; rescaled, a uniform velocity inside gives
-/// the same momentum wherever the body sits.
-fn interior_faces(
-    grid: &Grid,
-    periodic: [bool; 3],
-    body: &Body,
-    out: &mut [Vec<(usize, f64, [f64; 3])>; 3],
-) {
+/// the same momentum wherever the body sits. Likewise the angular momentum is scaled by
+/// the exact moment of inertia of the body's volume over the weights' one per axis, so a
+/// rigid rotation inside gives exactly I_f ω: the weights overestimate I_f (the smeared
+/// shell sits at larger radii), by 10 % or more at D/h 4, and Breugem's term ρ_f ΔL then
+/// outweighs a body of density ratio 1.16, which spun up without bound.
+fn interior_faces(grid: &Grid, periodic: [bool; 3], body: &Body, out: &mut Interior) {
     let (h, r) = (grid.h, body.shape.radius());
     let active = [0, 1, 2].map(|a| grid.n[a] > 1);
-    for (c, faces) in Axis::ALL.into_iter().zip(out.iter_mut()) {
+    for (c, faces) in Axis::ALL.into_iter().zip(out.faces.iter_mut()) {
         faces.clear();
         // Index ranges covering the body plus a cell, unwrapped.
         let range = |a: usize| -> std::ops::RangeInclusive<isize> {
@@ -888,6 +928,23 @@ fn interior_faces(
             let scale = body.volume(h) / sum;
             faces.iter_mut().for_each(|f| f.1 *= scale);
         }
+    }
+    // About axis a, component c ≠ a contributes Σ w r_b² (b the third axis).
+    let exact = body.moment_of_inertia(1.0, h);
+    for a in 0..3 {
+        let mut discrete = 0.0;
+        for c in (0..3).filter(|&c| c != a) {
+            let b = 3 - a - c;
+            discrete += out.faces[c]
+                .iter()
+                .map(|f| f.1 * f.2[b] * f.2[b])
+                .sum::<f64>();
+        }
+        out.angular_scale[a] = if discrete > 0.0 {
+            exact / discrete
+        } else {
+            1.0
+        };
     }
 }
 

@@ -23,6 +23,20 @@ use super::{fits_bounded_faces, interior_faces, momentum_inside, BodyLoads, Imme
 use crate::body::{Body, Motion, Release};
 use crate::error::{invalid, Result};
 
+/// Largest Δt of the explicit coupling as a fraction of a free body's response time: the
+/// settling sphere of ten Cate E2 (ρ_p/ρ_f 1.16) with Crank–Nicolson diffusion ran stably
+/// at Δt = 0.30 τ_p (D/h 6) and blew up at 0.68 τ_p (D/h 4), τ_p with added mass.
+pub const RESPONSE_TIME_FRACTION: f64 = 0.4;
+
+/// Smallest D/h of a body free to rotate with Crank–Nicolson diffusion. Its two forcings
+/// per stage, with their correction passes, push the reaction out over a shell of about
+/// a kernel width beyond the markers, whose moment of inertia Breugem's internal term does
+/// not balance; at D/h 4 that shell outweighs a sphere of density ratio 1.16 and its spin
+/// alternates in sign and grows (ten Cate E2 blew up at every νΔt/h² down to 0.1, and ran
+/// with the rotation held, without correction passes, or with explicit diffusion); at
+/// D/h 6 it runs.
+pub const MIN_D_OVER_DX_FREE_ROTATION_CRANK_NICOLSON: f64 = 6.0;
+
 /// One RK3 stage as the free bodies see it (s).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Stage {
@@ -160,6 +174,54 @@ impl ImmersedBoundaries {
         result
     }
 
+    /// The longest Δt (s) the explicit fluid–body coupling takes: a fraction
+    /// [`RESPONSE_TIME_FRACTION`] of the shortest Stokes response time of a free body,
+    /// τ_p = (ρ_p + ρ_f/2) D²/(18μ) (added mass included), in a fluid of density
+    /// `density` and viscosity `viscosity`; infinite without free bodies.
+    pub(crate) fn free_body_time_limit(&self, density: f64, viscosity: f64) -> f64 {
+        self.bodies
+            .iter()
+            .filter_map(|b| match b.motion {
+                Motion::Free {
+                    density: rho_p,
+                    fixed_position,
+                    fixed_rotation,
+                    ..
+                } if !(fixed_position && fixed_rotation) => {
+                    let d = 2.0 * b.shape.radius();
+                    Some((rho_p + 0.5 * density) * d * d / (18.0 * viscosity))
+                }
+                _ => None,
+            })
+            .fold(f64::INFINITY, f64::min)
+            * RESPONSE_TIME_FRACTION
+    }
+
+    /// Refuse a body free to rotate that is smaller than
+    /// [`MIN_D_OVER_DX_FREE_ROTATION_CRANK_NICOLSON`] cells with Crank–Nicolson diffusion.
+    pub(crate) fn check_free_rotation_resolution(&self, h: f64) -> Result<()> {
+        for (b, body) in self.bodies.iter().enumerate() {
+            let free_spin = matches!(
+                body.motion,
+                Motion::Free {
+                    fixed_rotation: false,
+                    ..
+                }
+            );
+            let d_over_dx = 2.0 * body.shape.radius() / h;
+            if free_spin && d_over_dx < MIN_D_OVER_DX_FREE_ROTATION_CRANK_NICOLSON {
+                return Err(invalid(
+                    "d_over_dx",
+                    format!("{d_over_dx:.3} (free body {b})"),
+                    format!(
+                        ">= {MIN_D_OVER_DX_FREE_ROTATION_CRANK_NICOLSON} for a body free to rotate with Crank-Nicolson diffusion (its spin diverges on coarser grids); use explicit diffusion or fixed_rotation"
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Body `b` follows its loads from now on (a restart after its release).
     pub(crate) fn release(&mut self, b: usize) {
         let body = &mut self.bodies[b];
@@ -180,7 +242,7 @@ impl ImmersedBoundaries {
         let mut now: Vec<_> = self
             .interior
             .iter()
-            .map(|faces| momentum_inside(faces, velocity))
+            .map(|interior| momentum_inside(interior, velocity))
             .collect();
         for (&b, &m) in saved {
             if let Some(slot) = now.get_mut(b) {
