@@ -11,18 +11,8 @@ pub enum ParticleCommand {
     /// (ten Cate et al. 2002). SI units. The trajectory (t, z of the centre above the
     /// floor, w) has one sample per step.
     Settling {
-        /// Sphere diameter D (m).
-        #[arg(long)]
-        diameter: f64,
-        /// Sphere density ρ_p (kg/m³).
-        #[arg(long)]
-        density: f64,
-        /// Fluid density ρ_f (kg/m³).
-        #[arg(long)]
-        fluid_density: f64,
-        /// Dynamic viscosity μ (Pa s).
-        #[arg(long)]
-        viscosity: f64,
+        #[command(flatten)]
+        sphere: SphereInFluid,
         /// Box extents LX,LY,LZ (m), z vertical (rounded to whole cells).
         #[arg(long, value_delimiter = ',')]
         r#box: Vec<f64>,
@@ -55,18 +45,8 @@ pub enum ParticleCommand {
     /// contact, colliding and rebounding (no gravity; box 6 × 6 D periodic across, walls 8 D
     /// apart). e_eff = largest rebound speed / U, St = ρ_p U D/(9μ). SI units.
     Bounce {
-        /// Sphere diameter D (m).
-        #[arg(long)]
-        diameter: f64,
-        /// Sphere density ρ_p (kg/m³).
-        #[arg(long)]
-        density: f64,
-        /// Fluid density ρ_f (kg/m³).
-        #[arg(long)]
-        fluid_density: f64,
-        /// Dynamic viscosity μ (Pa s).
-        #[arg(long)]
-        viscosity: f64,
+        #[command(flatten)]
+        sphere: SphereInFluid,
         /// Driving speed U (m/s).
         #[arg(long)]
         speed: f64,
@@ -84,6 +64,23 @@ pub enum ParticleCommand {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// The sphere and the fluid (SI units).
+#[derive(clap::Args)]
+pub struct SphereInFluid {
+    /// Sphere diameter D (m).
+    #[arg(long)]
+    diameter: f64,
+    /// Sphere density ρ_p (kg/m³).
+    #[arg(long)]
+    density: f64,
+    /// Fluid density ρ_f (kg/m³).
+    #[arg(long)]
+    fluid_density: f64,
+    /// Dynamic viscosity μ (Pa s).
+    #[arg(long)]
+    viscosity: f64,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -131,10 +128,13 @@ impl CollisionArg {
 pub fn run(command: ParticleCommand) -> CliResult {
     match command {
         ParticleCommand::Settling {
-            diameter,
-            density,
-            fluid_density,
-            viscosity,
+            sphere:
+                SphereInFluid {
+                    diameter,
+                    density,
+                    fluid_density,
+                    viscosity,
+                },
             r#box,
             gap,
             d_over_dx,
@@ -185,10 +185,13 @@ pub fn run(command: ParticleCommand) -> CliResult {
             })?;
         }
         ParticleCommand::Bounce {
-            diameter,
-            density,
-            fluid_density,
-            viscosity,
+            sphere:
+                SphereInFluid {
+                    diameter,
+                    density,
+                    fluid_density,
+                    viscosity,
+                },
             speed,
             d_over_dx,
             restitution_dry,

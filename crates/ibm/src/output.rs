@@ -369,6 +369,20 @@ pub fn write_bodies_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
     out().map_err(|e| io(path, e))
 }
 
+/// A time-series file, new or (`append`, after a restart) continued; whether it already
+/// existed (then it has its header).
+fn open_series(path: &Path, append: bool) -> Result<(BufWriter<std::fs::File>, bool)> {
+    let exists = append && path.exists();
+    let file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(append)
+        .write(true)
+        .truncate(!append)
+        .open(path)
+        .map_err(|e| io(path, e))?;
+    Ok((BufWriter::new(file), exists))
+}
+
 /// The collision log as CSV: body, partner (`body N` or the wall's face), start and end
 /// (s; empty while in contact), impact normal velocity (m/s), largest overlap (m).
 /// `append` (after a restart) adds the log's rows to an existing file; a contact in
@@ -379,15 +393,7 @@ pub fn write_collisions(
     append: bool,
 ) -> Result<()> {
     use crate::immersed::contacts::Partner;
-    let exists = append && path.exists();
-    let file = std::fs::OpenOptions::new()
-        .create(true)
-        .append(append)
-        .write(true)
-        .truncate(!append)
-        .open(path)
-        .map_err(|e| io(path, e))?;
-    let mut w = BufWriter::new(file);
+    let (mut w, exists) = open_series(path, append)?;
     let mut out = || -> std::io::Result<()> {
         if !exists {
             writeln!(
@@ -444,15 +450,7 @@ impl LoadsWriter {
     /// Create the file (appending when `append`, e.g. after a restart) and write the header
     /// if it is new.
     pub fn create(path: &Path, append: bool) -> Result<Self> {
-        let exists = append && path.exists();
-        let file = std::fs::OpenOptions::new()
-            .create(true)
-            .append(append)
-            .write(true)
-            .truncate(!append)
-            .open(path)
-            .map_err(|e| io(path, e))?;
-        let mut out = BufWriter::new(file);
+        let (mut out, exists) = open_series(path, append)?;
         if !exists {
             writeln!(
                 out,

@@ -19,6 +19,42 @@ use std::time::Instant;
 /// Standard gravity (m/s²).
 pub const STANDARD_GRAVITY: f64 = 9.80665;
 
+/// Largest density (kg/m³, osmium is 2.26e4) and dynamic viscosity (Pa s, molten glass at
+/// its working point is about 1e3) the cases take.
+const MAX_DENSITY: f64 = 1e5;
+const MAX_VISCOSITY: f64 = 1e3;
+/// Most fluid steps a case may need: beyond, a run would not finish in a session.
+const MAX_CASE_STEPS: f64 = 1e6;
+
+/// The sphere and fluid of a case: D in (0, 10] m, densities in (0, 1e5] kg/m³, μ in
+/// (0, 1e3] Pa s; `sinks`: ρ_p > ρ_f.
+fn check_sphere_and_fluid(
+    diameter: f64,
+    density: f64,
+    fluid_density: f64,
+    viscosity: f64,
+    sinks: bool,
+) -> Result<()> {
+    for (name, v, hi, unit) in [
+        ("diameter", diameter, 10.0, "m"),
+        ("density", density, MAX_DENSITY, "kg/m³"),
+        ("fluid_density", fluid_density, MAX_DENSITY, "kg/m³"),
+        ("viscosity", viscosity, MAX_VISCOSITY, "Pa s"),
+    ] {
+        if !(v.is_finite() && v > 0.0 && v <= hi) {
+            return Err(invalid(name, v, format!("0 < {name} <= {hi:e} {unit}")));
+        }
+    }
+    if sinks && !(density > fluid_density) {
+        return Err(invalid(
+            "fluid_density",
+            fluid_density,
+            format!("< the sphere's density {density} kg/m³: the sphere must sink"),
+        ));
+    }
+    Ok(())
+}
+
 /// A sphere settling in a closed box.
 #[derive(Clone, Copy, Debug)]
 pub struct SettlingCase {
@@ -65,6 +101,12 @@ impl SettlingCase {
         }
     }
 
+    /// Twice the time to fall the gap (at least one diameter) at the estimated terminal
+    /// speed (s).
+    pub fn default_end_time(&self) -> f64 {
+        2.0 * self.gap.max(self.diameter) / self.estimated_terminal_speed()
+    }
+
     /// Terminal speed in an unbounded fluid (m/s) from the Schiller–Naumann drag,
     /// C_d = 24/Re (1 + 0.15 Re^0.687), balancing the buoyant weight (fixed-point
     /// iteration from the Stokes speed); for the default end time only.
@@ -82,26 +124,19 @@ impl SettlingCase {
     fn validate(&self) -> Result<()> {
         check_d_over_dx(self.d_over_dx)?;
         self.stepping.check()?;
-        for (name, v, unit) in [
-            ("diameter", self.diameter, "m"),
-            ("density", self.density, "kg/m³"),
-            ("fluid_density", self.fluid_density, "kg/m³"),
-            ("viscosity", self.viscosity, "Pa s"),
-            ("gravity", self.gravity, "m/s²"),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(invalid(name, v, format!("a finite value > 0 {unit}")));
-            }
+        check_sphere_and_fluid(
+            self.diameter,
+            self.density,
+            self.fluid_density,
+            self.viscosity,
+            true,
+        )?;
+        if !(self.gravity.is_finite() && self.gravity > 0.0 && self.gravity <= 1e3) {
+            return Err(invalid("gravity", self.gravity, "0 < |g| <= 1e3 m/s²"));
         }
-        if !(self.density > self.fluid_density) {
-            return Err(invalid(
-                "density",
-                self.density,
-                format!(
-                    "> the fluid's {} kg/m³: the sphere must sink",
-                    self.fluid_density
-                ),
-            ));
+        let restitution = self.contacts.material.restitution;
+        if !(restitution > 0.0 && restitution <= 1.0) {
+            return Err(invalid("restitution_dry", restitution, "0 < e_dry <= 1"));
         }
         let [lx, ly, lz] = self.box_size;
         let d = self.diameter;
@@ -124,6 +159,30 @@ impl SettlingCase {
         }
         if let Some(t) = self.end_time.filter(|t| !(t.is_finite() && *t > 0.0)) {
             return Err(invalid("end_time", t, "a finite time > 0 s"));
+        }
+        // Δt is at most the viscous step (Crank–Nicolson: its Fourier number; explicit:
+        // 0.15) and the free-body coupling's limit.
+        let h = self.diameter / self.d_over_dx;
+        let nu = self.viscosity / self.fluid_density;
+        let fourier = match self.stepping {
+            ViscousStepping::Explicit => 0.15,
+            ViscousStepping::CrankNicolson { fourier } => fourier,
+        };
+        let coupling = crate::immersed::RESPONSE_TIME_FRACTION
+            * (self.density + 0.5 * self.fluid_density)
+            * self.diameter.powi(2)
+            / (18.0 * self.viscosity);
+        let dt = (fourier * h * h / nu).min(coupling);
+        let end = self.end_time.unwrap_or_else(|| self.default_end_time());
+        if end / dt > MAX_CASE_STEPS {
+            return Err(invalid(
+                "end_time",
+                end,
+                format!(
+                    "<= {:.3e} s: at Δt <= {dt:.3e} s the run needs more than {MAX_CASE_STEPS:e} steps",
+                    MAX_CASE_STEPS * dt
+                ),
+            ));
         }
         if !(self.cfl > 0.0 && self.cfl <= crate::fluid::CFL_LIMIT) {
             return Err(invalid("cfl", self.cfl, "0 < CFL <= √3"));
@@ -202,9 +261,7 @@ pub fn settling(case: &SettlingCase, mut progress: impl FnMut(f64, f64)) -> Resu
         ImmersedBoundaries::new(&grid, vec![sphere], ForcingParams::default())?
             .with_contacts(case.contacts)?,
     )?;
-    let end_time = case
-        .end_time
-        .unwrap_or_else(|| 2.0 * case.gap.max(d) / case.estimated_terminal_speed());
+    let end_time = case.end_time.unwrap_or_else(|| case.default_end_time());
     let mut trajectory = Trajectory::default();
     let (mut u_max, mut time_u_max, mut min_gap) = (0.0f64, 0.0, case.gap);
     let record = |fluid: &Fluid, trajectory: &mut Trajectory| {
@@ -321,16 +378,34 @@ pub struct BounceReport {
 impl BounceCase {
     fn validate(&self) -> Result<()> {
         check_d_over_dx(self.d_over_dx)?;
-        for (name, v, unit) in [
-            ("diameter", self.diameter, "m"),
-            ("density", self.density, "kg/m³"),
-            ("fluid_density", self.fluid_density, "kg/m³"),
-            ("viscosity", self.viscosity, "Pa s"),
-            ("speed", self.speed, "m/s"),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(invalid(name, v, format!("a finite value > 0 {unit}")));
-            }
+        check_sphere_and_fluid(
+            self.diameter,
+            self.density,
+            self.fluid_density,
+            self.viscosity,
+            false,
+        )?;
+        if !(self.speed.is_finite() && self.speed > 0.0 && self.speed <= 1e3) {
+            return Err(invalid("speed", self.speed, "0 < U <= 1e3 m/s"));
+        }
+        let restitution = self.contacts.material.restitution;
+        if !(restitution > 0.0 && restitution <= 1.0) {
+            return Err(invalid("restitution_dry", restitution, "0 < e_dry <= 1"));
+        }
+        // The run lasts about (start gap + 24) D/U at Δt ≤ the explicit viscous step.
+        let h = self.diameter / self.d_over_dx;
+        let dt = 0.15 * h * h * self.fluid_density / self.viscosity;
+        let duration = (BOUNCE_START_GAP + BOUNCE_NO_CONTACT + BOUNCE_AFTER_IMPACT) * self.diameter
+            / self.speed;
+        if duration / dt > MAX_CASE_STEPS {
+            return Err(invalid(
+                "viscosity",
+                self.viscosity,
+                format!(
+                    "a viscosity whose explicit step lets the bounce finish within {MAX_CASE_STEPS:e} steps (here {:.3e})",
+                    duration / dt
+                ),
+            ));
         }
         if !(self.cfl > 0.0 && self.cfl <= crate::fluid::CFL_LIMIT) {
             return Err(invalid("cfl", self.cfl, "0 < CFL <= √3"));

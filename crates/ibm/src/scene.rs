@@ -53,6 +53,8 @@
 //! [contacts]                  # optional: free bodies collide with each other and walls
 //! mode = "stretched"          # or "real" (Hertz–Mindlin with young, poisson)
 //! contact_steps = 8           # stretched: contact duration in fluid steps
+//! # young = 1e7               # real: Young's modulus (Pa) and Poisson ratio
+//! # poisson = 0.3
 //! restitution = 0.97          # dry
 //! friction = 0.3
 //! substeps = 20               # dem sub-steps per contact time
