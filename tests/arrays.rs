@@ -307,11 +307,12 @@ fn translating_sphere_is_galilean_invariant() {
         (drag_b / drag_a - 1.0).abs() < 0.015,
         "{drag_b} vs {drag_a}"
     );
-    // The fluid inside moves with the body: ∫_body u dV ≈ V · V_h, with V_h = 4/3 πR³ +
-    // πRh²/3 the volume of the level set's linearly smoothed indicator. Measured +2.4 %:
-    // the diffuse interface carries the fluid just outside the surface along; band 4 %.
+    // The fluid inside moves with the body: ∫_body u dV ≈ V · 4/3 πR³, the volume the
+    // interior weights are rescaled to. Measured +2.0 % (session 6): the faces of the
+    // smoothed interface, weighted by their volume fraction, include fluid just outside
+    // the surface that the diffuse interface carries along; band 4 %.
     let inside = b.immersed().unwrap().internal_momentum().unwrap()[0].0[0];
-    let expected = -(4.0 / 3.0 * std::f64::consts::PI * 64.0 + std::f64::consts::PI * 4.0 / 3.0);
+    let expected = -(4.0 / 3.0 * std::f64::consts::PI * 64.0);
     eprintln!("internal momentum {inside:.3} vs {expected:.3}");
     assert!(
         (inside / expected - 1.0).abs() < 0.04,

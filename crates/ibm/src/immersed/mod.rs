@@ -873,8 +873,8 @@ fn check_kinematics(grid: &Grid, b: usize, k: &Kinematics) -> Result<()> {
 /// control volume from the level set φ = |x − c| − R (α = clamp(½ − φ/h, 0, 1)), times h³,
 /// and their position relative to the centre (minimum image on periodic axes). The
 /// weights of each component are rescaled to sum to the body's exact volume: the raw sum
-/// jitters by about 0.1 % as a body moves over the grid, which in ρ_f d/dt ∫u dV would
-/// shake a free body at that size every step; rescaled, a uniform velocity inside gives
+/// jitters as a body moves over the grid, which in ρ_f d/dt ∫u dV shook a free body every
+/// step (test `a_sphere_is_carried_by_a_stream_stably...`); rescaled, a uniform velocity inside gives
 /// the same momentum wherever the body sits. Likewise the angular momentum is scaled by
 /// the exact moment of inertia of the body's volume over the weights' one per axis, so a
 /// rigid rotation inside gives exactly I_f ω: the weights overestimate I_f (the smeared

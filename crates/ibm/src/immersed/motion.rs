@@ -23,9 +23,11 @@ use super::{fits_bounded_faces, interior_faces, momentum_inside, BodyLoads, Imme
 use crate::body::{Body, Motion, Release};
 use crate::error::{invalid, Result};
 
-/// Largest Δt of the explicit coupling as a fraction of a free body's response time: the
-/// settling sphere of ten Cate E2 (ρ_p/ρ_f 1.16) with Crank–Nicolson diffusion ran stably
-/// at Δt = 0.30 τ_p (D/h 6) and blew up at 0.68 τ_p (D/h 4), τ_p with added mass.
+/// Largest Δt of the explicit coupling as a fraction of a free body's response time, a
+/// margin rather than a measured bound: explicit Euler on dV/dt = −V/τ is stable below
+/// 2τ, the settling sphere of ten Cate E2 ran at 0.30 τ_p (D/h 6), and the one divergence
+/// seen (D/h 4, 0.68 τ_p) was the spin instability of
+/// [`MIN_D_OVER_DX_FREE_ROTATION_CRANK_NICOLSON`], not a Δt limit.
 pub const RESPONSE_TIME_FRACTION: f64 = 0.4;
 
 /// Smallest D/h of a body free to rotate with Crank–Nicolson diffusion. Its two forcings
