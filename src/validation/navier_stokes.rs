@@ -170,6 +170,30 @@ fn poisson_vs_direct() -> Result<Vec<Row>> {
             }
         }
     }
+    // Stretched lines (geometric growth 1.1 around a 6-cell core): dense transforms in x
+    // and y, the variable-coefficient Thomas sweep in z (kept uniform when periodic).
+    let stretched = ibm::grid::AxisSpacing::stretched(h, 6, 0.5, 0.8, 1.1)?;
+    let (mut stretched_worst, mut stretched_cases): (f64, usize) = (0.0, 0);
+    for bx in LineBc::supported() {
+        for by in LineBc::supported() {
+            for bz in LineBc::supported() {
+                let widths = stretched.widths().to_vec();
+                let z = if bz.is_periodic() {
+                    vec![h; 8]
+                } else {
+                    widths.clone()
+                };
+                let problem = Problem::with_widths([bx, by, bz], [widths.clone(), widths, z])?;
+                for op in [Operator::POISSON, Operator::helmholtz(0.7 * h * h)] {
+                    let (d, g) = spectral_vs_direct(&problem, op, &rough(problem.len()))?;
+                    stretched_worst = stretched_worst.max(d);
+                    gauge = gauge.max(g);
+                    stretched_cases += 1;
+                }
+            }
+        }
+    }
+    let stretched_n = stretched.cells();
     let wall = start.elapsed().as_secs_f64();
     let source = "faer sparse Cholesky of the same 7-point matrix";
     Ok(vec![
@@ -199,6 +223,18 @@ fn poisson_vs_direct() -> Result<Vec<Row>> {
         )
         .resolution("7×5×3 … 12×1×1")
         .cells(105)
+        .wall_s(wall),
+        Row::new(
+            format!(
+                "max rel. difference over {stretched_cases} BC/operator combinations, \
+                 stretched x, y, z (growth ≤ 1.1)"
+            ),
+            stretched_worst,
+            Criterion::at_most(round_off()?),
+            source,
+        )
+        .resolution(format!("{stretched_n}³"))
+        .cells(stretched_n.pow(3))
         .wall_s(wall),
     ])
 }

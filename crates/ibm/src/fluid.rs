@@ -366,7 +366,7 @@ impl Fluid {
             mf.validate(bcs.is_periodic(mf.axis))?;
         }
         let lines = Axis::ALL.map(|a| bcs.pressure_line(a));
-        let problem = Problem::new(grid.n, lines, grid.h)?;
+        let problem = Problem::on_grid(&grid, lines)?;
         let pressure_solver = poisson::build_solver(params.poisson, problem, Operator::POISSON)?;
         let helmholtz = match params.diffusion {
             Diffusion::Explicit => None,
@@ -374,7 +374,7 @@ impl Fluid {
                 let mut solvers = Vec::new();
                 for c in Axis::ALL {
                     let lines = Axis::ALL.map(|a| bcs.velocity_line(c, a));
-                    let problem = Problem::new(grid.n, lines, grid.h)?;
+                    let problem = Problem::on_grid(&grid, lines)?;
                     let len = problem.len();
                     solvers.push((
                         SpectralSolver::new(problem, Operator::helmholtz(1.0))?,

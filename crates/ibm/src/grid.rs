@@ -1,10 +1,15 @@
-//! Uniform staggered (MAC) grid.
+//! Staggered (MAC) grid, uniform or stretched per axis.
 //!
-//! Cell `(i, j, k)`, 0-based, covers `[i h, (i+1) h] × …` relative to the origin; the
-//! pressure sits at its centre. The x-velocity with index `i` sits on the *east* face
-//! of cell `i`, i.e. at `x = (i + 1) h` (the CaNS convention), so index `-1` is the
-//! west boundary face `x = 0` and index `nx - 1` the east boundary face `x = L_x`.
-//! The same holds for v in y and w in z. Every field has `ghost` layers on each side.
+//! Cell `(i, j, k)`, 0-based, has its pressure at the centre. The x-velocity with index
+//! `i` sits on the *east* face of cell `i` (the CaNS convention), so index `-1` is the
+//! west boundary face and index `nx - 1` the east boundary face. The same holds for v in
+//! y and w in z. Every field has `ghost` layers on each side.
+//!
+//! Along each axis the cells are either all of the size `h`, or an [`AxisSpacing`]: a
+//! uniform core of cells of size `h` (where immersed bodies live: the IBM kernels need a
+//! uniform spacing) with geometrically growing cells outside it. Ghost cells mirror the
+//! widths of the cells they reflect, so a ghost value set by reflection (a wall, a
+//! symmetry plane) sits exactly where the mirror image of its interior partner does.
 
 use crate::error::{invalid, Error, Result};
 
@@ -50,16 +55,169 @@ pub enum Location {
 /// Roma et al. 3-point kernel, 3 for Peskin's 4-point kernel. The fluid stencils need 1.
 pub const DEFAULT_GHOST_LAYERS: usize = 2;
 
-/// A uniform grid of `n[0] × n[1] × n[2]` cubic cells of side `h` (m).
+/// Cell widths along one axis: a uniform core of cells of size `h`, and cells growing
+/// by a constant ratio away from it on either side.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AxisSpacing {
+    /// Width (m) of every cell along the axis, low to high.
+    widths: Vec<f64>,
+    /// The cells of width `h` (indices).
+    core: std::ops::Range<usize>,
+    /// Face positions (m) from the low boundary: `faces[i]` is the low face of cell `i`.
+    faces: Vec<f64>,
+}
+
+impl AxisSpacing {
+    /// `n` cells of size `h`.
+    pub fn uniform(n: usize, h: f64) -> Self {
+        AxisSpacing::new(vec![h; n], 0..n)
+    }
+
+    fn new(widths: Vec<f64>, core: std::ops::Range<usize>) -> Self {
+        let faces = std::iter::once(0.0)
+            .chain(widths.iter().scan(0.0, |x, w| {
+                *x += w;
+                Some(*x)
+            }))
+            .collect();
+        AxisSpacing { widths, core, faces }
+    }
+
+    /// `core_cells` cells of size `h` (m), then geometric stretching covering at least
+    /// `low` metres below the core and `high` metres above it, with a growth ratio between
+    /// neighbouring cells of at most `max_growth` (1 < ratio ≤ 1.5; 1.1 keeps the
+    /// first-order error of the plain interpolations below a tenth of the second-order one,
+    /// as CaNS and Costa 2018 recommend). The ratio on each side is lowered so that the
+    /// stretched cells end exactly at `low`/`high` where that is possible.
+    pub fn stretched(h: f64, core_cells: usize, low: f64, high: f64, max_growth: f64) -> Result<Self> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(invalid("h", h, "a finite cell size > 0 m"));
+        }
+        if core_cells == 0 {
+            return Err(invalid("core_cells", core_cells, "at least 1 cell"));
+        }
+        if !(max_growth > 1.0 && max_growth <= 1.5) {
+            return Err(invalid("growth", max_growth, "a cell-to-cell ratio in (1, 1.5]"));
+        }
+        for (name, extent) in [("low_extent", low), ("high_extent", high)] {
+            if !(extent.is_finite() && extent >= 0.0) {
+                return Err(invalid(name, extent, "a finite length ≥ 0 m"));
+            }
+        }
+        let below = geometric_widths(h, low, max_growth);
+        let above = geometric_widths(h, high, max_growth);
+        let mut widths: Vec<f64> = below.iter().rev().copied().collect();
+        let first = widths.len();
+        widths.extend(std::iter::repeat_n(h, core_cells));
+        widths.extend(above);
+        Ok(AxisSpacing::new(widths, first..first + core_cells))
+    }
+
+    pub fn cells(&self) -> usize {
+        self.widths.len()
+    }
+    pub fn widths(&self) -> &[f64] {
+        &self.widths
+    }
+    /// The range of cells of width `h`.
+    pub fn core(&self) -> std::ops::Range<usize> {
+        self.core.clone()
+    }
+    /// True when every cell is a core cell.
+    pub fn is_uniform(&self) -> bool {
+        self.core.len() == self.widths.len()
+    }
+    /// Largest ratio of neighbouring widths.
+    pub fn max_growth(&self) -> f64 {
+        self.widths
+            .windows(2)
+            .map(|w| (w[1] / w[0]).max(w[0] / w[1]))
+            .fold(1.0, f64::max)
+    }
+}
+
+/// Widths `h r, h r², …, h r^m` covering at least `extent` (m): `m` is the fewest cells
+/// that reach it at ratio `max_growth`, and `r ≤ max_growth` makes the sum exactly
+/// `extent` (bisection) unless `m` cells of size `h` already overshoot it.
+fn geometric_widths(h: f64, extent: f64, max_growth: f64) -> Vec<f64> {
+    if extent <= 0.0 {
+        return Vec::new();
+    }
+    let sum = |r: f64, m: usize| (1..=m).map(|k| h * r.powi(k as i32)).sum::<f64>();
+    let mut m = 1;
+    while sum(max_growth, m) < extent {
+        m += 1;
+    }
+    let ratio = if m as f64 * h >= extent {
+        1.0
+    } else {
+        let (mut lo, mut hi) = (1.0, max_growth);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if sum(mid, m) < extent {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        hi
+    };
+    (1..=m).map(|k| h * ratio.powi(k as i32)).collect()
+}
+
+/// Inverse distances (1/m) along one axis, including ghosts (entry `i + ghost` for index
+/// `i`): of the cell widths and of the gaps between neighbouring centres (the gap across
+/// face `i`, between centres `i` and `i + 1`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct AxisMetric {
+    inv_width: Vec<f64>,
+    inv_gap: Vec<f64>,
+    ghost: usize,
+}
+
+impl AxisMetric {
+    /// The inverse spacings that the second-order operators need at the points `0..n` of
+    /// a field centred along the axis (`normal = false`) or on the faces normal to it:
+    /// `[own, forward, backward]`, the inverses of the control-volume length around the
+    /// point and of the distances to the next and the previous point. A centred point's
+    /// control volume is its cell and its neighbours are a centre gap away; a face's
+    /// control volume spans the two half cells beside it and its neighbours are a cell
+    /// width away.
+    pub fn row(&self, normal: bool, n: usize) -> [&[f64]; 3] {
+        let g = self.ghost;
+        if normal {
+            [
+                &self.inv_gap[g..g + n],
+                &self.inv_width[g + 1..g + 1 + n],
+                &self.inv_width[g..g + n],
+            ]
+        } else {
+            [
+                &self.inv_width[g..g + n],
+                &self.inv_gap[g..g + n],
+                &self.inv_gap[g - 1..g - 1 + n],
+            ]
+        }
+    }
+    /// [`AxisMetric::row`] at the single point `i`.
+    pub fn at(&self, normal: bool, i: usize) -> [f64; 3] {
+        self.row(normal, i + 1).map(|r| r[i])
+    }
+}
+
+/// A grid of `n[0] × n[1] × n[2]` cells; the core cells are cubes of side `h` (m).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Grid {
     pub n: [usize; 3],
-    /// Cell size (m), the same in every direction.
+    /// Size (m) of the uniform cells, the same in every direction (the only size unless an
+    /// axis is stretched).
     pub h: f64,
     /// Position of the low corner (m).
     pub origin: [f64; 3],
     /// Ghost layers on every side of every field.
     pub ghost: usize,
+    /// Per axis: the cell widths when stretched, `None` when uniform.
+    stretching: [Option<AxisSpacing>; 3],
 }
 
 impl Grid {
@@ -78,7 +236,133 @@ impl Grid {
             h,
             origin: [0.0; 3],
             ghost: DEFAULT_GHOST_LAYERS,
+            stretching: [None, None, None],
         })
+    }
+
+    /// A grid whose core cells have size `h` (m) and whose axes follow `spacing`
+    /// (each either [`AxisSpacing::uniform`] of size `h` or [`AxisSpacing::stretched`]
+    /// with the same `h`).
+    pub fn stretched(h: f64, spacing: [AxisSpacing; 3]) -> Result<Self> {
+        let mut grid = Grid::new(spacing.each_ref().map(|s| s.cells()), h)?;
+        for (a, s) in spacing.into_iter().enumerate() {
+            let core_ok = s.widths[s.core.clone()]
+                .iter()
+                .all(|&w| (w - h).abs() <= 1e-12 * h);
+            if !core_ok {
+                return Err(invalid(
+                    ["spacing_x", "spacing_y", "spacing_z"][a],
+                    s.widths[s.core.start],
+                    &format!("core cells of the grid's size h = {h} m"),
+                ));
+            }
+            if !s.is_uniform() {
+                grid.stretching[a] = Some(s);
+            }
+        }
+        Ok(grid)
+    }
+
+    /// True when no axis is stretched.
+    pub fn is_uniform(&self) -> bool {
+        self.stretching.iter().all(Option::is_none)
+    }
+
+    /// True when axis `a` has cells of a single size `h`.
+    pub fn is_uniform_along(&self, a: usize) -> bool {
+        self.stretching[a].is_none()
+    }
+
+    /// The cell widths along axis `a` (m).
+    pub fn widths(&self, a: usize) -> Vec<f64> {
+        match &self.stretching[a] {
+            Some(s) => s.widths.clone(),
+            None => vec![self.h; self.n[a]],
+        }
+    }
+
+    /// Width (m) of cell `i` along axis `a`; a ghost cell mirrors the cell it reflects.
+    pub fn cell_width(&self, a: usize, i: isize) -> f64 {
+        match &self.stretching[a] {
+            None => self.h,
+            Some(s) => {
+                let n = self.n[a] as isize;
+                let m = if i < 0 {
+                    -1 - i
+                } else if i >= n {
+                    2 * n - 1 - i
+                } else {
+                    i
+                };
+                s.widths[m.clamp(0, n - 1) as usize]
+            }
+        }
+    }
+
+    /// Distance (m) between the centres of cells `i` and `i + 1` along axis `a`.
+    pub fn centre_gap(&self, a: usize, i: isize) -> f64 {
+        0.5 * (self.cell_width(a, i) + self.cell_width(a, i + 1))
+    }
+
+    /// Coordinate (m) of face `i` along axis `a` (the high face of cell `i`; `-1` is the
+    /// low boundary).
+    pub fn face(&self, a: usize, i: isize) -> f64 {
+        match &self.stretching[a] {
+            None => self.origin[a] + (i + 1) as f64 * self.h,
+            Some(s) => {
+                let n = self.n[a] as isize;
+                let inside = s.faces[(i + 1).clamp(0, n) as usize];
+                let below: f64 = (i + 1..0).map(|m| self.cell_width(a, m)).sum();
+                let above: f64 = (n..=i).map(|m| self.cell_width(a, m)).sum();
+                self.origin[a] + inside - below + above
+            }
+        }
+    }
+
+    /// Coordinate (m) of the centre of cell `i` along axis `a`.
+    pub fn centre(&self, a: usize, i: isize) -> f64 {
+        self.face(a, i) - 0.5 * self.cell_width(a, i)
+    }
+
+    /// The cells of size `h` along axis `a`.
+    pub fn uniform_core(&self, a: usize) -> std::ops::Range<usize> {
+        match &self.stretching[a] {
+            Some(s) => s.core(),
+            None => 0..self.n[a],
+        }
+    }
+
+    /// The extent `[low, high]` (m) of the uniform core along axis `a`.
+    pub fn uniform_extent(&self, a: usize) -> [f64; 2] {
+        let core = self.uniform_core(a);
+        [
+            self.face(a, core.start as isize - 1),
+            self.face(a, core.end as isize - 1),
+        ]
+    }
+
+    /// The coordinate `x` (m) along axis `a` in cell units, `(x − x_0)/h` for a uniform
+    /// axis: cell `i` spans `[i, i + 1]`. Exact inside the uniform core (and its extension
+    /// at spacing `h`), where the IBM kernels use it.
+    pub fn cell_coordinate(&self, a: usize, x: f64) -> f64 {
+        let core = self.uniform_core(a);
+        core.start as f64 + (x - self.uniform_extent(a)[0]) / self.h
+    }
+
+    /// Volume (m³) of cell `(i, j, k)`.
+    pub fn cell_volume(&self, i: isize, j: isize, k: isize) -> f64 {
+        self.cell_width(0, i) * self.cell_width(1, j) * self.cell_width(2, k)
+    }
+
+    /// The inverse spacings of axis `a` the staggered operators use.
+    pub fn metric(&self, a: usize) -> AxisMetric {
+        let g = self.ghost as isize;
+        let range = -g..self.n[a] as isize + g;
+        AxisMetric {
+            inv_width: range.clone().map(|i| 1.0 / self.cell_width(a, i)).collect(),
+            inv_gap: range.map(|i| 1.0 / self.centre_gap(a, i)).collect(),
+            ghost: self.ghost,
+        }
     }
 
     /// A grid covering the box `lengths` (m) with `n` cells; the spacings `L_i / n_i` must
@@ -127,7 +411,7 @@ impl Grid {
 
     /// Domain lengths (m).
     pub fn lengths(&self) -> [f64; 3] {
-        self.n.map(|n| n as f64 * self.h)
+        [0, 1, 2].map(|a| self.face(a, self.n[a] as isize - 1) - self.origin[a])
     }
 
     /// Number of directions with more than one cell (2 for a 2-D scene with nz = 1).
@@ -142,11 +426,10 @@ impl Grid {
 
     /// Position (m) of the point with index `(i, j, k)` of a field at `location`.
     pub fn position(&self, location: Location, i: isize, j: isize, k: isize) -> [f64; 3] {
-        let mut offset = [0.5; 3];
-        if let Location::Face(a) = location {
-            offset[a.index()] = 1.0;
-        }
         let idx = [i, j, k];
-        [0, 1, 2].map(|a| self.origin[a] + (idx[a] as f64 + offset[a]) * self.h)
+        [0, 1, 2].map(|a| match location {
+            Location::Face(f) if f.index() == a => self.face(a, idx[a]),
+            _ => self.centre(a, idx[a]),
+        })
     }
 }

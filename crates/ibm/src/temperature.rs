@@ -112,7 +112,7 @@ impl Temperature {
         params.validate()?;
         let helmholtz = if crank_nicolson {
             let lines = Axis::ALL.map(|a| params.boundary.line(a));
-            let problem = Problem::new(grid.n, lines, grid.h)?;
+            let problem = Problem::on_grid(&grid, lines)?;
             let len = problem.len();
             Some((
                 SpectralSolver::new(problem, Operator::helmholtz(1.0))?,

@@ -1,7 +1,8 @@
 //! Reference solver: faer sparse Cholesky of the same 7-point matrix the spectral solver
 //! diagonalises. Factorised once at construction; for grids up to about 48³.
 
-use super::{check_definite, End, Operator, PoissonError, PoissonSolver, Problem, SolveInfo};
+use super::line::LineOperator;
+use super::{check_definite, Operator, PoissonError, PoissonSolver, Problem, SolveInfo};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Llt;
 use faer::sparse::{SparseColMat, Triplet};
@@ -15,9 +16,11 @@ pub struct DirectSolver {
     problem: Problem,
     op: Operator,
     factor: Llt<usize, f64>,
-    /// The factorised matrix is `sign · (σ I + c ∇²_h)`, chosen positive (semi)definite.
+    /// The factorised matrix is `sign · V (σ I + c ∇²_h)`, chosen positive (semi)definite.
     sign: f64,
     singular: bool,
+    /// Control-volume size of every unknown (m³), x fastest.
+    volumes: Vec<f64>,
 }
 
 impl DirectSolver {
@@ -42,17 +45,27 @@ impl DirectSolver {
         let factor = matrix
             .sp_cholesky(Side::Lower)
             .map_err(|e| PoissonError::Factorisation(format!("{e:?}")))?;
+        let [lx, ly, lz] = [0, 1, 2].map(|a| problem.line_operator(a));
+        let lines = [lx?, ly?, lz?];
+        let [nx, ny, nz] = problem.shape;
+        let volumes = (0..nz)
+            .flat_map(|k| (0..ny).flat_map(move |j| (0..nx).map(move |i| [i, j, k])))
+            .map(|idx| volume_weight(&lines, idx))
+            .collect();
         Ok(DirectSolver {
             problem,
             op,
             factor,
             sign,
             singular,
+            volumes,
         })
     }
 }
 
-/// Triplets of `sign (σ I + c ∇²_h)`, summed per entry. When singular, row and column 0
+/// Triplets of `sign V (σ I + c ∇²_h)`, summed per entry, with `V` the diagonal of the
+/// control-volume sizes (which makes the stretched operator symmetric; 1-D operators from
+/// `line.rs`, the same the spectral solver diagonalises). When singular, row and column 0
 /// are replaced by the identity (the value there is pinned, then the mean removed).
 fn assemble(
     problem: &Problem,
@@ -61,7 +74,9 @@ fn assemble(
     singular: bool,
 ) -> Result<Vec<Triplet<usize, usize, f64>>, PoissonError> {
     let [nx, ny, nz] = problem.shape;
-    let h2 = problem.h * problem.h;
+    let lines = [0, 1, 2].map(|a| problem.line_operator(a));
+    let [lx, ly, lz] = lines;
+    let lines = [lx?, ly?, lz?];
     let index = |i: usize, j: usize, k: usize| i + nx * (j + ny * k);
     let mut entries: BTreeMap<(usize, usize), f64> = BTreeMap::new();
     let mut add = |r: usize, c: usize, v: f64| *entries.entry((r, c)).or_insert(0.0) += v;
@@ -70,27 +85,21 @@ fn assemble(
             for i in 0..nx {
                 let row = index(i, j, k);
                 let idx = [i, j, k];
-                add(row, row, sign * op.shift);
-                for a in 0..3 {
+                let volume = sign * volume_weight(&lines, idx);
+                add(row, row, volume * op.shift);
+                for (a, line) in lines.iter().enumerate() {
                     let n = problem.shape[a];
-                    let line = problem.lines[a];
-                    let mut neighbour = |delta: isize| -> Result<(), PoissonError> {
-                        let m = idx[a] as isize + delta;
-                        let end = if delta < 0 { line.lo } else { line.hi };
-                        if (0..n as isize).contains(&m) || end == End::Periodic {
+                    let m = idx[a];
+                    add(row, row, volume * op.scale * line.diag[m]);
+                    let mut neighbour = |to: usize, coefficient: f64| {
+                        if coefficient != 0.0 && n > 1 {
                             let mut nb = idx;
-                            nb[a] = m.rem_euclid(n as isize) as usize;
-                            add(row, index(nb[0], nb[1], nb[2]), sign * op.scale / h2);
-                        } else {
-                            // The ghost folds into the diagonal (end_diagonal = −2 + ghost weight).
-                            let folded = line.end_diagonal(end)? + 2.0;
-                            add(row, row, sign * op.scale * folded / h2);
+                            nb[a] = to;
+                            add(row, index(nb[0], nb[1], nb[2]), volume * op.scale * coefficient);
                         }
-                        Ok(())
                     };
-                    neighbour(-1)?;
-                    neighbour(1)?;
-                    add(row, row, -2.0 * sign * op.scale / h2);
+                    neighbour((m + n - 1) % n.max(1), line.lower[m]);
+                    neighbour((m + 1) % n.max(1), line.upper[m]);
                 }
             }
         }
@@ -101,6 +110,11 @@ fn assemble(
         .map(|((r, c), v)| Triplet::new(r, c, v))
         .chain(singular.then(|| Triplet::new(0, 0, 1.0)))
         .collect())
+}
+
+/// The control-volume size of unknown `idx` (m³).
+fn volume_weight(lines: &[LineOperator; 3], idx: [usize; 3]) -> f64 {
+    (0..3).map(|a| lines[a].weights[idx[a]]).product()
 }
 
 impl PoissonSolver for DirectSolver {
@@ -119,20 +133,27 @@ impl PoissonSolver for DirectSolver {
             });
         }
         let mut info = SolveInfo::default();
+        let total: f64 = self.volumes.iter().sum();
+        let weighted_mean =
+            |x: &[f64]| x.iter().zip(&self.volumes).map(|(v, w)| v * w).sum::<f64>() / total;
         if self.singular {
-            let mean = rhs.iter().sum::<f64>() / len as f64;
+            let mean = weighted_mean(rhs);
             rhs.iter_mut().for_each(|v| *v -= mean);
-            rhs[0] = 0.0;
             info = SolveInfo {
                 zero_mean_gauge: true,
                 rhs_mean: mean,
             };
         }
-        rhs.iter_mut().for_each(|v| *v *= self.sign);
+        for (v, w) in rhs.iter_mut().zip(&self.volumes) {
+            *v *= self.sign * w;
+        }
+        if self.singular {
+            rhs[0] = 0.0;
+        }
         self.factor
             .solve_in_place(MatMut::from_column_major_slice_mut(rhs, len, 1));
         if self.singular {
-            let mean = rhs.iter().sum::<f64>() / len as f64;
+            let mean = weighted_mean(rhs);
             rhs.iter_mut().for_each(|v| *v -= mean);
         }
         Ok(info)

@@ -1,5 +1,5 @@
 //! Pressure Poisson and velocity Helmholtz solvers for the 7-point operator
-//! `σ x + c ∇²_h x = f` on a box of unknowns (x fastest).
+//! `σ x + c ∇²_h x = f` on a box of unknowns (x fastest), on uniform or stretched lines.
 //!
 //! Each direction carries a [`LineBc`]: where the unknowns sit (cell centres or faces)
 //! and the condition at each end. That one description drives both back-ends:
@@ -7,13 +7,17 @@
 //! - [`SpectralSolver`]: fast transforms in x and y chosen from the line BCs (real FFT
 //!   for periodic, DCT-II/DST-II for cell-centred Neumann/Dirichlet, DCT-IV/DST-IV for
 //!   mixed ends, DST-I for face-located unknowns between two known boundary values), and
-//!   in z a tridiagonal (Thomas) solve, or a transform when z is periodic.
+//!   in z a tridiagonal (Thomas) solve, or a transform when z is periodic. A stretched x
+//!   or y line is diagonalised instead by the dense eigenvectors of its symmetrised
+//!   operator (fast diagonalisation, `line.rs`), applied as faer matrix products; a
+//!   stretched z line needs no transform (its tridiagonal solve takes any spacing).
 //! - [`DirectSolver`]: faer sparse Cholesky of the *same* matrix, the reference.
 //!
 //! Where the operator is singular (σ = 0, no Dirichlet end anywhere) the right-hand side
 //! is projected onto zero mean first and the zero-mean solution is returned.
 
 mod direct;
+mod line;
 mod spectral;
 mod transform;
 
@@ -89,7 +93,7 @@ impl LineBc {
             (LineLocation::Face, End::Neumann) => Err(PoissonError::UnsupportedBc(*self)),
         }
     }
-    fn validate(&self) -> Result<(), PoissonError> {
+    pub(crate) fn validate(&self) -> Result<(), PoissonError> {
         if (self.lo == End::Periodic) != (self.hi == End::Periodic) {
             return Err(PoissonError::UnsupportedBc(*self));
         }
@@ -124,27 +128,66 @@ impl Operator {
     }
 }
 
-/// A box of unknowns: its shape, the line conditions and the grid spacing.
+/// A box of unknowns: its shape, the line conditions and the cell widths.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
     /// Unknowns per direction (x fastest in the dense arrays).
     pub shape: [usize; 3],
     pub lines: [LineBc; 3],
-    /// Grid spacing (m).
-    pub h: f64,
+    /// Widths (m) of the cells along each direction (one per cell, not per unknown).
+    pub widths: [Vec<f64>; 3],
 }
 
 impl Problem {
-    /// The problem on a grid of `cells`, with the unknown count implied by the line BCs.
+    /// The problem on a uniform grid of `cells` of size `h` (m), with the unknown count
+    /// implied by the line BCs.
     pub fn new(cells: [usize; 3], lines: [LineBc; 3], h: f64) -> Result<Self, PoissonError> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(PoissonError::Shape(format!("h = {h}")));
+        }
+        Problem::with_widths(lines, cells.map(|n| vec![h; n]))
+    }
+
+    /// The problem on the cells of `grid` (uniform or stretched).
+    pub fn on_grid(grid: &crate::grid::Grid, lines: [LineBc; 3]) -> Result<Self, PoissonError> {
+        Problem::with_widths(lines, [0, 1, 2].map(|a| grid.widths(a)))
+    }
+
+    /// The problem on cells of the given widths (m) along each direction.
+    pub fn with_widths(lines: [LineBc; 3], widths: [Vec<f64>; 3]) -> Result<Self, PoissonError> {
         for l in &lines {
             l.validate()?;
         }
-        let shape = [0, 1, 2].map(|a| lines[a].unknowns(cells[a]));
-        if shape.contains(&0) || !(h > 0.0 && h.is_finite()) {
-            return Err(PoissonError::Shape(format!("shape {shape:?}, h = {h}")));
+        if widths.iter().flatten().any(|w| !(w.is_finite() && *w > 0.0)) {
+            return Err(PoissonError::Shape("cell widths must be finite and > 0".into()));
         }
-        Ok(Problem { shape, lines, h })
+        let shape = [0, 1, 2].map(|a| {
+            if widths[a].is_empty() {
+                0
+            } else {
+                lines[a].unknowns(widths[a].len())
+            }
+        });
+        if shape.contains(&0) {
+            return Err(PoissonError::Shape(format!("shape {shape:?}")));
+        }
+        Ok(Problem {
+            shape,
+            lines,
+            widths,
+        })
+    }
+
+    /// The common width (m) of the cells along `a` when they are all equal.
+    pub fn uniform_width(&self, a: usize) -> Option<f64> {
+        let w = &self.widths[a];
+        let h = w[0];
+        w.iter().all(|&x| (x - h).abs() <= 1e-12 * h).then_some(h)
+    }
+
+    /// The 1-D operator along direction `a`.
+    pub(crate) fn line_operator(&self, a: usize) -> Result<line::LineOperator, PoissonError> {
+        line::LineOperator::new(self.lines[a], &self.widths[a])
     }
 
     pub fn len(&self) -> usize {
@@ -166,10 +209,11 @@ impl Problem {
 /// What a solve did.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct SolveInfo {
-    /// The operator was singular and the zero-mean solution was returned.
+    /// The operator was singular and the zero-mean solution was returned (the mean
+    /// weighted by cell volume, on a stretched grid).
     pub zero_mean_gauge: bool,
-    /// Mean of the right-hand side removed to make a singular problem solvable
-    /// (ideally round-off: a large value signals a net boundary flux).
+    /// Volume-weighted mean of the right-hand side removed to make a singular problem
+    /// solvable (ideally round-off: a large value signals a net boundary flux).
     pub rhs_mean: f64,
 }
 
@@ -178,6 +222,8 @@ pub struct SolveInfo {
 pub enum PoissonError {
     #[error("unsupported line boundary condition {0:?} (face-located unknowns need Dirichlet ends; periodic must be on both ends)")]
     UnsupportedBc(LineBc),
+    #[error("a periodic z line must be uniform (the z transform needs one spacing); stretch x or y, or make z bounded")]
+    StretchedPeriodicZ,
     #[error("bad problem shape: {0}")]
     Shape(String),
     #[error("right-hand side has {got} values, the problem has {expected}")]

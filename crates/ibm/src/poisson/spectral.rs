@@ -1,68 +1,134 @@
-//! Transform–transform–tridiagonal solver (the CaNS recipe).
+//! Transform–transform–tridiagonal solver (the CaNS recipe), with dense transforms on
+//! stretched x and y lines (fast diagonalisation).
 //!
 //! 1. per z-plane (parallel over planes): forward transform of every x-row, then of every
-//!    y-column (gathered in blocks of [`BLOCK`] columns while the plane is in cache);
+//!    y-column (gathered in blocks of [`BLOCK`] columns while the plane is in cache; a
+//!    dense transform is one matrix product for the whole plane);
 //! 2. per block of (x, y) modes (parallel over blocks): the z-line is solved — by a
-//!    Thomas sweep of `σ + c(λ_x + λ_y + D_zz)` when z is bounded, or by a third
-//!    transform and a division when z is periodic;
+//!    Thomas sweep of `σ + c(λ_x + λ_y + L_z)` when z is bounded (any spacing), or by a
+//!    third transform and a division when z is periodic (uniform);
 //! 3. per z-plane: backward transforms in y then x.
 //!
 //! Plans and per-thread scratch are created at construction; a solve allocates nothing
 //! but rayon's per-task scratch handles.
 
+use super::line::{DenseTransform, LineOperator};
 use super::transform::{LineScratch, LineTransform};
 use super::{check_definite, Operator, PoissonError, PoissonSolver, Problem, SolveInfo};
+use faer::linalg::matmul::matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 use rayon::prelude::*;
 use std::marker::PhantomData;
 
 /// Columns gathered together in the y and z stages.
 const BLOCK: usize = 16;
 
+/// How the x or y lines are diagonalised.
+enum LineSolve {
+    /// A fast transform (uniform spacing).
+    Fast(LineTransform),
+    /// The dense eigenvector transform of the stretched line's operator.
+    Dense(DenseTransform),
+}
+
+impl LineSolve {
+    fn new(problem: &Problem, a: usize) -> Result<Self, PoissonError> {
+        Ok(match problem.uniform_width(a) {
+            Some(h) => LineSolve::Fast(LineTransform::new(problem.lines[a], problem.shape[a], h)?),
+            None => LineSolve::Dense(DenseTransform::new(&problem.line_operator(a)?)?),
+        })
+    }
+    fn eigenvalues(&self) -> &[f64] {
+        match self {
+            LineSolve::Fast(t) => &t.eigenvalues,
+            LineSolve::Dense(t) => &t.eigenvalues,
+        }
+    }
+    fn round_trip(&self) -> f64 {
+        match self {
+            LineSolve::Fast(t) => t.round_trip,
+            LineSolve::Dense(_) => 1.0,
+        }
+    }
+    /// κ in `forward(f)[0] = κ Σ_i w_i f_i` for a line whose first mode is constant (the
+    /// singular lines): the fast transforms' zero coefficient is the plain sum, the dense
+    /// one's the first row of `Qᵀ W^{1/2}` (∝ w_i).
+    fn zero_mode_scale(&self, op: &LineOperator) -> f64 {
+        match self {
+            LineSolve::Fast(_) => 1.0 / op.weights[0],
+            LineSolve::Dense(t) => t.forward[(0, 0)] / op.weights[0],
+        }
+    }
+    fn scratch(&self) -> Option<LineScratch> {
+        match self {
+            LineSolve::Fast(t) => Some(t.scratch()),
+            LineSolve::Dense(_) => None,
+        }
+    }
+}
+
 enum ZSolve {
+    /// Periodic (uniform) z.
     Transform(LineTransform),
-    /// Diagonal entries (times h²) at the two ends of the z-line.
-    Tridiagonal {
-        diag_lo: f64,
-        diag_hi: f64,
-    },
+    /// Bounded z, any spacing.
+    Tridiagonal(LineOperator),
+}
+
+/// Per-thread scratch of the plane stage.
+struct PlaneScratch {
+    x: Option<LineScratch>,
+    y: Option<LineScratch>,
+    columns: Vec<f64>,
+    /// The product of a dense transform (one plane).
+    product: Vec<f64>,
 }
 
 /// Fast solver of `σ x + c ∇²_h x = f`; see the module documentation.
 pub struct SpectralSolver {
     problem: Problem,
     op: Operator,
-    x: LineTransform,
-    y: LineTransform,
+    x: LineSolve,
+    y: LineSolve,
     z: ZSolve,
     /// λ_x[i] + λ_y[j] (1/m²), x fastest.
     eig_xy: Vec<f64>,
     /// Product of the x and y round-trip factors.
     xy_round_trip: f64,
+    /// Control-volume lengths of the z unknowns (m).
+    z_weights: Vec<f64>,
+    /// κ_x κ_y W_x W_y: the (0,0) coefficient of the x–y transform of f, per unit of its
+    /// x–y volume-weighted mean (W the line lengths).
+    zero_mode_norm: f64,
 }
 
 impl SpectralSolver {
     pub fn new(problem: Problem, op: Operator) -> Result<Self, PoissonError> {
         check_definite(op)?;
-        let [nx, ny, nz] = problem.shape;
-        let h = problem.h;
-        let x = LineTransform::new(problem.lines[0], nx, h)?;
-        let y = LineTransform::new(problem.lines[1], ny, h)?;
-        let zl = problem.lines[2];
-        let z = if zl.is_periodic() {
-            ZSolve::Transform(LineTransform::new(zl, nz, h)?)
+        let [nx, ny, _] = problem.shape;
+        let x = LineSolve::new(&problem, 0)?;
+        let y = LineSolve::new(&problem, 1)?;
+        let z_op = problem.line_operator(2)?;
+        let z_weights = z_op.weights.clone();
+        let z = if problem.lines[2].is_periodic() {
+            let h = problem
+                .uniform_width(2)
+                .ok_or(PoissonError::StretchedPeriodicZ)?;
+            ZSolve::Transform(LineTransform::new(problem.lines[2], problem.shape[2], h)?)
         } else {
-            ZSolve::Tridiagonal {
-                diag_lo: zl.end_diagonal(zl.lo)?,
-                diag_hi: zl.end_diagonal(zl.hi)?,
-            }
+            ZSolve::Tridiagonal(z_op)
         };
         let mut eig_xy = Vec::with_capacity(nx * ny);
         for j in 0..ny {
             for i in 0..nx {
-                eig_xy.push(x.eigenvalues[i] + y.eigenvalues[j]);
+                eig_xy.push(x.eigenvalues()[i] + y.eigenvalues()[j]);
             }
         }
-        let xy_round_trip = x.round_trip * y.round_trip;
+        let xy_round_trip = x.round_trip() * y.round_trip();
+        let (x_op, y_op) = (problem.line_operator(0)?, problem.line_operator(1)?);
+        let zero_mode_norm = x.zero_mode_scale(&x_op)
+            * y.zero_mode_scale(&y_op)
+            * x_op.weights.iter().sum::<f64>()
+            * y_op.weights.iter().sum::<f64>();
         Ok(SpectralSolver {
             problem,
             op,
@@ -71,6 +137,8 @@ impl SpectralSolver {
             z,
             eig_xy,
             xy_round_trip,
+            z_weights,
+            zero_mode_norm,
         })
     }
 
@@ -83,29 +151,81 @@ impl SpectralSolver {
 
     fn plane_stage(&self, data: &mut [f64], forward: bool) {
         let [nx, ny, _] = self.problem.shape;
+        let dense = matches!(self.x, LineSolve::Dense(_)) || matches!(self.y, LineSolve::Dense(_));
         data.par_chunks_mut(nx * ny).for_each_init(
-            || (self.x.scratch(), self.y.scratch(), vec![0.0; BLOCK * ny]),
-            |(sx, sy, buf), plane| {
+            || PlaneScratch {
+                x: self.x.scratch(),
+                y: self.y.scratch(),
+                columns: vec![0.0; BLOCK * ny],
+                product: vec![0.0; if dense { nx * ny } else { 0 }],
+            },
+            |s, plane| {
                 if forward {
-                    for row in plane.chunks_mut(nx) {
-                        self.x.forward(row, sx);
-                    }
-                    self.columns_y(plane, sy, buf, true);
+                    self.transform_x(plane, s, true);
+                    self.transform_y(plane, s, true);
                 } else {
-                    self.columns_y(plane, sy, buf, false);
-                    for row in plane.chunks_mut(nx) {
-                        self.x.backward(row, sx);
-                    }
+                    self.transform_y(plane, s, false);
+                    self.transform_x(plane, s, false);
                 }
             },
         );
     }
 
-    fn columns_y(&self, plane: &mut [f64], s: &mut LineScratch, buf: &mut [f64], forward: bool) {
+    /// The x transform of every row of a plane (an nx × ny column-major matrix `P`:
+    /// dense, `P ← M P`).
+    fn transform_x(&self, plane: &mut [f64], s: &mut PlaneScratch, forward: bool) {
+        let [nx, ny, _] = self.problem.shape;
+        match &self.x {
+            LineSolve::Fast(t) => {
+                let sx = s.x.as_mut().expect("fast transform scratch");
+                for row in plane.chunks_mut(nx) {
+                    if forward {
+                        t.forward(row, sx)
+                    } else {
+                        t.backward(row, sx)
+                    }
+                }
+            }
+            LineSolve::Dense(t) => {
+                let m = if forward { &t.forward } else { &t.backward };
+                let p = MatRef::from_column_major_slice(plane, nx, ny);
+                let out = MatMut::from_column_major_slice_mut(&mut s.product, nx, ny);
+                matmul(out, Accum::Replace, m, p, 1.0, Par::Seq);
+                plane.copy_from_slice(&s.product);
+            }
+        }
+    }
+
+    /// The y transform of every column of a plane (dense: `P ← P Mᵀ`).
+    fn transform_y(&self, plane: &mut [f64], s: &mut PlaneScratch, forward: bool) {
         let [nx, ny, _] = self.problem.shape;
         if ny == 1 {
             return;
         }
+        match &self.y {
+            LineSolve::Fast(t) => {
+                let sy = s.y.as_mut().expect("fast transform scratch");
+                self.columns_y(t, plane, sy, &mut s.columns, forward)
+            }
+            LineSolve::Dense(t) => {
+                let m = if forward { &t.forward } else { &t.backward };
+                let p = MatRef::from_column_major_slice(plane, nx, ny);
+                let out = MatMut::from_column_major_slice_mut(&mut s.product, nx, ny);
+                matmul(out, Accum::Replace, p, m.transpose(), 1.0, Par::Seq);
+                plane.copy_from_slice(&s.product);
+            }
+        }
+    }
+
+    fn columns_y(
+        &self,
+        t: &LineTransform,
+        plane: &mut [f64],
+        s: &mut LineScratch,
+        buf: &mut [f64],
+        forward: bool,
+    ) {
+        let [nx, ny, _] = self.problem.shape;
         for i0 in (0..nx).step_by(BLOCK) {
             let b = BLOCK.min(nx - i0);
             for j in 0..ny {
@@ -115,9 +235,9 @@ impl SpectralSolver {
             }
             for line in buf[..b * ny].chunks_mut(ny) {
                 if forward {
-                    self.y.forward(line, s)
+                    t.forward(line, s)
                 } else {
-                    self.y.backward(line, s)
+                    t.backward(line, s)
                 }
             }
             for j in 0..ny {
@@ -149,7 +269,7 @@ impl SpectralSolver {
                     let b = BLOCK.min(plane - ij0);
                     // Thomas sweeps run across columns (k-major, buf[k b + c]); transforms
                     // want each column contiguous (column-major, buf[c nz + k]).
-                    let k_major = matches!(self.z, ZSolve::Tridiagonal { .. });
+                    let k_major = matches!(self.z, ZSolve::Tridiagonal(_));
                     let at = |k: usize, c: usize| if k_major { k * b + c } else { c * nz + k };
                     for k in 0..nz {
                         for c in 0..b {
@@ -166,9 +286,9 @@ impl SpectralSolver {
                             zero_mode,
                             zs.as_mut().expect("z scratch"),
                         ),
-                        ZSolve::Tridiagonal { diag_lo, diag_hi } => self.solve_columns_by_thomas(
-                            *diag_lo, *diag_hi, buf, b, ij0, zero_mode, sweep,
-                        ),
+                        ZSolve::Tridiagonal(line) => {
+                            self.solve_columns_by_thomas(line, buf, b, ij0, zero_mode, sweep)
+                        }
                     };
                     for k in 0..nz {
                         for c in 0..b {
@@ -199,8 +319,9 @@ impl SpectralSolver {
         for (c, line) in buf.chunks_mut(nz).enumerate() {
             let is_zero = zero_mode && c == 0;
             if is_zero {
-                // Σ_k of the (0,0) column is Σ f: its mode is removed (zero-mean gauge).
-                removed = Some(line.iter().sum::<f64>() / self.problem.len() as f64);
+                // The (0,0) column holds the x–y weighted sums; its z mean is the RHS
+                // mean, whose mode is removed (zero-mean gauge).
+                removed = Some(line.iter().sum::<f64>() / nz as f64 / self.zero_mode_norm);
             }
             let xy = self.eig_xy[ij0 + c];
             t.solve_diagonal(line, zs, |k, lz| {
@@ -214,14 +335,13 @@ impl SpectralSolver {
         removed
     }
 
-    /// Bounded z: Thomas sweeps of `σ + c(λ_xy + D_zz)` run across the `b` columns of a
+    /// Bounded z: Thomas sweeps of `σ + c(λ_xy + L_z)` run across the `b` columns of a
     /// k-major block at once (independent recursions, so they vectorise). The singular
-    /// (0,0) column is solved alone with its first value pinned, then shifted to zero mean.
-    #[allow(clippy::too_many_arguments)]
+    /// (0,0) column is solved alone with its first value pinned, then shifted to zero
+    /// (weighted) mean.
     fn solve_columns_by_thomas(
         &self,
-        diag_lo: f64,
-        diag_hi: f64,
+        line: &LineOperator,
         buf: &mut [f64],
         b: usize,
         ij0: usize,
@@ -230,56 +350,45 @@ impl SpectralSolver {
     ) -> Option<f64> {
         let nz = self.problem.shape[2];
         let Operator { shift, scale } = self.op;
-        let h2 = self.problem.h * self.problem.h;
-        let off = scale / h2;
-        let end = |k: usize| {
-            if nz == 1 {
-                diag_lo + diag_hi + 2.0
-            } else if k == 0 {
-                diag_lo
-            } else if k == nz - 1 {
-                diag_hi
-            } else {
-                -2.0
-            }
-        };
         let xy = &self.eig_xy[ij0..ij0 + b];
         let inv = 1.0 / self.xy_round_trip;
+        let (lower, upper) = (&line.lower, &line.upper);
         let mut removed = None;
         // The (0,0) mode (column 0 of block 0) of a singular problem is solved on its own.
         let first = usize::from(zero_mode);
         if zero_mode {
-            let mean = (0..nz).map(|k| buf[k * b]).sum::<f64>() / nz as f64;
-            removed = Some(mean * nz as f64 / self.problem.len() as f64);
+            let weights = &self.z_weights;
+            let total: f64 = weights.iter().sum();
+            let weighted_mean =
+                |buf: &[f64]| (0..nz).map(|k| weights[k] * buf[k * b]).sum::<f64>() / total;
+            let mean = weighted_mean(buf);
+            removed = Some(mean / self.zero_mode_norm);
             (0..nz).for_each(|k| buf[k * b] -= mean);
             // Pin the first value, solve rows 1.. (row 0 holds by compatibility), zero the mean.
             buf[0] = 0.0;
-            thomas_strided(
-                &mut buf[b..],
-                &mut sweep[b..],
-                b,
-                nz - 1,
-                |k| shift + scale * end(k + 1) / h2,
-                off,
-            );
-            let m = (0..nz).map(|k| buf[k * b]).sum::<f64>() / nz as f64;
+            thomas_strided(&mut buf[b..], &mut sweep[b..], b, nz - 1, |k| {
+                let k = k + 1;
+                (scale * lower[k], shift + scale * line.diag[k], scale * upper[k])
+            });
+            let m = weighted_mean(buf);
             (0..nz).for_each(|k| buf[k * b] = (buf[k * b] - m) * inv);
         }
         // Forward sweep over the remaining columns, all at once.
-        let dk = |k: usize, c: usize| shift + scale * (xy[c] + end(k) / h2);
+        let diag = |k: usize, c: usize| shift + scale * (xy[c] + line.diag[k]);
         for c in first..b {
-            let d = dk(0, c);
-            sweep[c] = off / d;
+            let d = diag(0, c);
+            sweep[c] = scale * upper[0] / d;
             buf[c] /= d;
         }
         for k in 1..nz {
             let (prev, cur) = buf.split_at_mut(k * b);
             let (sprev, scur) = sweep.split_at_mut(k * b);
             let (prev, sprev) = (&prev[(k - 1) * b..], &sprev[(k - 1) * b..]);
+            let (lo, up) = (scale * lower[k], scale * upper[k]);
             for c in first..b {
-                let d = dk(k, c) - off * sprev[c];
-                scur[c] = off / d;
-                cur[c] = (cur[c] - off * prev[c]) / d;
+                let d = diag(k, c) - lo * sprev[c];
+                scur[c] = up / d;
+                cur[c] = (cur[c] - lo * prev[c]) / d;
             }
         }
         for k in (0..nz - 1).rev() {
@@ -300,26 +409,27 @@ impl SpectralSolver {
 }
 
 /// Thomas algorithm for `n` unknowns stored with `stride` in `rhs` (overwritten with the
-/// solution), constant off-diagonal `off`, diagonal `diag(k)`; `sweep` is scratch with
-/// the same layout.
+/// solution); `row(k)` = (lower, diagonal, upper) coefficients of row `k` (the lower one of
+/// row 0 and the upper one of row n − 1 are ignored); `sweep` is scratch with the same
+/// layout.
 fn thomas_strided(
     rhs: &mut [f64],
     sweep: &mut [f64],
     stride: usize,
     n: usize,
-    diag: impl Fn(usize) -> f64,
-    off: f64,
+    row: impl Fn(usize) -> (f64, f64, f64),
 ) {
     if n == 0 {
         return;
     }
-    let mut d = diag(0);
-    sweep[0] = off / d;
+    let (_, d, up) = row(0);
+    sweep[0] = up / d;
     rhs[0] /= d;
     for k in 1..n {
-        d = diag(k) - off * sweep[(k - 1) * stride];
-        sweep[k * stride] = off / d;
-        rhs[k * stride] = (rhs[k * stride] - off * rhs[(k - 1) * stride]) / d;
+        let (lo, d, up) = row(k);
+        let d = d - lo * sweep[(k - 1) * stride];
+        sweep[k * stride] = up / d;
+        rhs[k * stride] = (rhs[k * stride] - lo * rhs[(k - 1) * stride]) / d;
     }
     for k in (0..n - 1).rev() {
         rhs[k * stride] -= sweep[k * stride] * rhs[(k + 1) * stride];
