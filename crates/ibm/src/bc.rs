@@ -527,18 +527,16 @@ impl TemperatureConditions {
 pub fn face_points(grid: &Grid, axis: Axis, side: Side) -> impl Iterator<Item = [f64; 3]> + '_ {
     let a = axis.index();
     let (b, c) = ((a + 1) % 3, (a + 2) % 3);
-    let coord = grid.origin[a]
-        + if side == Side::Low {
-            0.0
-        } else {
-            grid.lengths()[a]
-        };
+    let coord = match side {
+        Side::Low => grid.face(a, -1),
+        Side::High => grid.face(a, grid.n[a] as isize - 1),
+    };
     (0..grid.n[c]).flat_map(move |q| {
         (0..grid.n[b]).map(move |p| {
             let mut x = [0.0; 3];
             x[a] = coord;
-            x[b] = grid.origin[b] + (p as f64 + 0.5) * grid.h;
-            x[c] = grid.origin[c] + (q as f64 + 0.5) * grid.h;
+            x[b] = grid.centre(b, p as isize);
+            x[c] = grid.centre(c, q as isize);
             x
         })
     })
@@ -659,12 +657,10 @@ fn fill_tangential(
     let n = field.n()[axis.index()] as isize;
     let g = field.ghost() as isize;
     let a = axis.index();
-    let face = grid.origin[a]
-        + if side == Side::Low {
-            0.0
-        } else {
-            n as f64 * grid.h
-        };
+    let face = match side {
+        Side::Low => grid.face(a, -1),
+        Side::High => grid.face(a, n - 1),
+    };
     for m in 1..=g {
         let (ghost, mirror) = match side {
             Side::Low => (-m, m - 1),
@@ -675,7 +671,8 @@ fn fill_tangential(
                 for_slab_pair(field, axis, ghost, mirror, |d, o, src, _| d[o] = d[src])
             }
             Tangential::Gradient(g) => {
-                let jump = (2 * m - 1) as f64 * grid.h * g;
+                // Ghost and mirror sit symmetrically about the face.
+                let jump = 2.0 * (grid.centre(a, mirror) - face).abs() * g;
                 for_slab_pair(field, axis, ghost, mirror, |d, o, src, _| {
                     d[o] = d[src] + jump
                 })

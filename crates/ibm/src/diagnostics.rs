@@ -1,13 +1,13 @@
 //! Flow diagnostics: divergence, kinetic energy, stability numbers.
 
 use crate::field::Field;
-use crate::grid::Grid;
+use crate::grid::{Axis, Grid, Location};
 use rayon::prelude::*;
 
 /// Largest |∇·u| (1/s) over the cells.
 pub fn max_divergence(vel: &[Field; 3], grid: &Grid) -> f64 {
     let mut div = vec![0.0; grid.cells()];
-    crate::ops::divergence(vel, grid.h, 1.0, &mut div);
+    crate::ops::divergence(vel, &[0, 1, 2].map(|a| grid.metric(a)), 1.0, &mut div);
     div.par_iter()
         .fold(|| 0.0f64, |m, v| m.max(v.abs()))
         .reduce(|| 0.0, f64::max)
@@ -23,16 +23,22 @@ pub fn scaled_divergence(vel: &[Field; 3], grid: &Grid) -> f64 {
     max_divergence(vel, grid) * grid.h / umax
 }
 
-/// Kinetic energy per unit density, ½ Σ |u|² h³ (m⁵/s²), over the stored faces.
+/// Kinetic energy per unit density, ½ Σ |u|² ΔV (m⁵/s²), over the stored faces (ΔV the
+/// face's control volume).
 pub fn kinetic_energy(vel: &[Field; 3], grid: &Grid) -> f64 {
-    0.5 * grid.h.powi(3)
-        * vel
-            .iter()
-            .map(|f| f.reduce_interior(0.0, |v, _| v * v, |a, b| a + b))
-            .sum::<f64>()
+    let volume = |c: usize, idx: [usize; 3]| {
+        grid.control_volume(Location::Face(Axis::ALL[c]), idx.map(|i| i as isize))
+    };
+    0.5 * vel
+        .iter()
+        .enumerate()
+        .map(|(c, f)| f.reduce_interior(0.0, |v, idx| v * v * volume(c, idx), |a, b| a + b))
+        .sum::<f64>()
 }
 
-/// `max (|u| + |v| + |w|) / h` (1/s): the convective rate in the CFL number `Δt · rate`.
+/// `max (|u| + |v| + |w|) / h` (1/s): the convective rate in the CFL number `Δt · rate`
+/// (`h` the smallest, core, spacing: conservative on a stretched grid, whose larger outer
+/// cells carry the slower far field).
 pub fn convective_rate(vel: &[Field; 3], grid: &Grid) -> f64 {
     let [u, v, w] = [&vel[0], &vel[1], &vel[2]];
     let n = grid.n;

@@ -25,7 +25,7 @@ use crate::diagnostics;
 use crate::error::{invalid, Error, Result};
 use crate::field::Field;
 use crate::forcing::{MeanFlowControl, MeanFlowState};
-use crate::grid::{Axis, Grid, Location, Side};
+use crate::grid::{Axis, AxisMetric, Grid, Location, Side};
 use crate::immersed::{FluidProperties, ImmersedBoundaries, Stage};
 use crate::ops::{self, ExplicitTerms, PredictorConstants, PredictorWeights};
 use crate::poisson::{self, Operator, PoissonBackend, PoissonSolver, Problem, SpectralSolver};
@@ -333,6 +333,8 @@ struct Work {
 /// An incompressible flow on a staggered grid.
 pub struct Fluid {
     pub(crate) grid: Grid,
+    /// The grid's inverse spacings, as the kernels read them.
+    metrics: [AxisMetric; 3],
     bcs: BoundaryConditions,
     params: FluidParams,
     pub(crate) velocity: [Field; 3],
@@ -362,6 +364,17 @@ impl Fluid {
         params.validate(&grid)?;
         check_memory(&grid, &params)?;
         bcs.validate(&grid)?;
+        if let Some(a) = Axis::ALL
+            .into_iter()
+            .find(|&a| bcs.is_periodic(a) && !grid.is_uniform_along(a.index()))
+        {
+            // Ghost cells mirror the widths; a periodic axis would need them wrapped.
+            return Err(Error::BoundaryCondition {
+                axis: a,
+                side: Side::Low,
+                reason: "a periodic axis must be uniform (stretch only bounded axes)".into(),
+            });
+        }
         if let Some(mf) = &params.mean_flow {
             mf.validate(bcs.is_periodic(mf.axis))?;
         }
@@ -404,6 +417,7 @@ impl Fluid {
         let mut fluid = Fluid {
             velocity: zeros(),
             pressure: Field::zeros(&grid),
+            metrics: [0, 1, 2].map(|a| grid.metric(a)),
             grid,
             bcs,
             params,
@@ -470,6 +484,14 @@ impl Fluid {
     /// with its diffusion scheme ([`crate::temperature`]); every immersed body, present or
     /// added later, must then have a thermal condition ([`crate::body::Thermal`]).
     pub fn enable_temperature(&mut self, params: ThermalParams) -> Result<()> {
+        if !self.grid.is_uniform() {
+            // The heat balances (flow moments, enthalpy renormalisation) sum h³ per cell.
+            return Err(invalid(
+                "grid",
+                "stretched",
+                "a uniform grid when the flow carries heat (stretched grids: momentum only)",
+            ));
+        }
         params.boundary.validate(&self.bcs)?;
         if let HeatFormulation::ScaledPeriodic { axis } = params.formulation {
             if let Some(a) = Axis::ALL.into_iter().find(|&a| !self.bcs.is_periodic(a)) {
@@ -859,7 +881,7 @@ impl Fluid {
             rhs_old,
             star,
             kappa,
-            self.grid.h,
+            &self.metrics,
             self.components,
             rk.predictor_weights(dt, explicit),
             ExplicitTerms {
@@ -940,7 +962,7 @@ impl Fluid {
                 nu: self.params.kinematic_viscosity(),
                 rho: self.params.density,
                 body_force,
-                h: self.grid.h,
+                metrics: &self.metrics,
                 components: self.components,
             },
             rk.predictor_weights(dt, explicit),
@@ -958,7 +980,6 @@ impl Fluid {
         if self.outflow_faces.is_empty() {
             return;
         }
-        let h = self.grid.h;
         let mut net_flux = self.inflow_flux;
         let mut area = 0.0;
         for &(axis, side) in &self.outflow_faces {
@@ -978,15 +999,18 @@ impl Fluid {
                 .sum::<f64>()
                 / points.clone().count() as f64;
             let speed = mean_out.max(0.0);
+            // The boundary face and its inner neighbour bound the last cell.
+            let spacing = self.grid.cell_width(c, boundary.max(inner));
             for idx in points {
                 let b = at(idx, c, boundary);
                 let i = at(idx, c, inner);
                 let ub = now.at(b[0], b[1], b[2]);
                 let ui = now.at(i[0], i[1], i[2]);
-                let new = ub - stage_dt * speed * (ub - ui) / h;
+                let new = ub - stage_dt * speed * (ub - ui) / spacing;
                 star.set(b[0], b[1], b[2], new);
-                net_flux += sign * new * h * h;
-                area += h * h;
+                let face = self.grid.face_area(c, b);
+                net_flux += sign * new * face;
+                area += face;
             }
         }
         let correction = -net_flux / area;
@@ -1005,7 +1029,6 @@ impl Fluid {
     /// Crank–Nicolson: `(1 − aν... ) δu = u* − uⁿ` with `a = αΔtν`, per component.
     fn solve_viscous_implicitly(&mut self, alpha_dt: f64) -> Result<()> {
         let a = alpha_dt * self.params.kinematic_viscosity();
-        let h2 = self.grid.h * self.grid.h;
         let solvers = self
             .work
             .helmholtz
@@ -1018,7 +1041,14 @@ impl Fluid {
             gather_difference(star, now, shape, rhs);
             // Known boundary increments of the normal component (outflow) enter the RHS.
             if !self.bcs.is_periodic(Axis::ALL[c]) {
-                add_boundary_increment(star, now, c, shape, a / h2, rhs);
+                // The boundary face's weight in the first and last rows of the face
+                // line's operator (`poisson/line.rs`): 1/(w g) of the adjacent cell and gap.
+                let n = self.grid.n[c] as isize;
+                let weight = |cell: isize, gap: isize| {
+                    a / (self.grid.cell_width(c, cell) * self.grid.centre_gap(c, gap))
+                };
+                let coefs = [weight(0, 0), weight(n - 1, n - 2)];
+                add_boundary_increment(star, now, c, shape, coefs, rhs);
             }
             solver.set_operator(Operator::helmholtz(a))?;
             solver.solve(rhs)?;
@@ -1052,7 +1082,7 @@ impl Fluid {
         let rho = self.params.density;
         ops::divergence(
             &self.work.velocity_star,
-            self.grid.h,
+            &self.metrics,
             rho / stage_dt,
             &mut self.work.poisson_rhs,
         );
@@ -1066,7 +1096,7 @@ impl Fluid {
         ops::project(
             &self.work.velocity_star,
             &self.work.phi,
-            self.grid.h,
+            &self.metrics,
             stage_dt / self.params.density,
             &mut self.velocity,
             self.components,
@@ -1078,7 +1108,7 @@ impl Fluid {
             Diffusion::Explicit => 0.0,
             Diffusion::CrankNicolson => alpha_dt * self.params.kinematic_viscosity(),
         };
-        ops::update_pressure(&mut self.pressure, &self.work.phi, self.grid.h, coef);
+        ops::update_pressure(&mut self.pressure, &self.work.phi, &self.metrics, coef);
     }
 
     fn hold_mean_flow(&mut self, stage_dt: f64, dt: f64) {
@@ -1290,8 +1320,13 @@ fn inflow_flux(grid: &Grid, bcs: &BoundaryConditions) -> f64 {
         for side in Side::BOTH {
             if let VelocityBc::Inflow(profile) = bcs.face(axis, side) {
                 let sign = if side == Side::Low { -1.0 } else { 1.0 };
+                let (boundary, _, _) = outflow_indices(grid, axis, side);
                 flux += face_points(grid, axis, side)
-                    .map(|x| sign * profile.velocity(x)[axis.index()] * grid.h * grid.h)
+                    .zip(face_indices(grid, axis))
+                    .map(|(x, idx)| {
+                        let area = grid.face_area(axis.index(), at(idx, axis.index(), boundary));
+                        sign * profile.velocity(x)[axis.index()] * area
+                    })
                     .sum::<f64>();
             }
         }
@@ -1336,13 +1371,13 @@ pub(crate) fn scatter_sum(now: &Field, dense: &[f64], shape: [usize; 3], star: &
 
 /// For the face-located component `c` on a bounded axis: the known boundary increments
 /// `u*_b − uⁿ_b` at both boundary faces enter the right-hand side of the adjacent unknown
-/// with weight `coef = αΔtν/h²`.
+/// with the weight `coefs` (low, high side) the Helmholtz operator gives the boundary face.
 fn add_boundary_increment(
     star: &Field,
     now: &Field,
     c: usize,
     shape: [usize; 3],
-    coef: f64,
+    coefs: [f64; 2],
     rhs: &mut [f64],
 ) {
     let n = star.n()[c] as isize;
@@ -1352,7 +1387,7 @@ fn add_boundary_increment(
             let mut idx = [0isize; 3];
             idx[b] = p as isize;
             idx[d] = q as isize;
-            for (boundary, unknown) in [(-1isize, 0usize), (n - 1, shape[c] - 1)] {
+            for (coef, (boundary, unknown)) in coefs.into_iter().zip([(-1isize, 0usize), (n - 1, shape[c] - 1)]) {
                 let bi = at(idx, c, boundary);
                 let delta = star.at(bi[0], bi[1], bi[2]) - now.at(bi[0], bi[1], bi[2]);
                 if delta != 0.0 {

@@ -173,9 +173,16 @@ pub struct AxisMetric {
     inv_width: Vec<f64>,
     inv_gap: Vec<f64>,
     ghost: usize,
+    /// 1/h when every width is h.
+    uniform_inverse: Option<f64>,
 }
 
 impl AxisMetric {
+    /// 1/h (1/m) when the axis is uniform.
+    pub fn uniform_inverse(&self) -> Option<f64> {
+        self.uniform_inverse
+    }
+
     /// The inverse spacings that the second-order operators need at the points `0..n` of
     /// a field centred along the axis (`normal = false`) or on the faces normal to it:
     /// `[own, forward, backward]`, the inverses of the control-volume length around the
@@ -349,9 +356,23 @@ impl Grid {
         core.start as f64 + (x - self.uniform_extent(a)[0]) / self.h
     }
 
-    /// Volume (m³) of cell `(i, j, k)`.
-    pub fn cell_volume(&self, i: isize, j: isize, k: isize) -> f64 {
-        self.cell_width(0, i) * self.cell_width(1, j) * self.cell_width(2, k)
+    /// Volume (m³) of the control volume around the point `idx` of a field at
+    /// `location`: the cell for a centred value, the two half cells beside the face for a
+    /// face value.
+    pub fn control_volume(&self, location: Location, idx: [isize; 3]) -> f64 {
+        (0..3)
+            .map(|a| match location {
+                Location::Face(f) if f.index() == a => self.centre_gap(a, idx[a]),
+                _ => self.cell_width(a, idx[a]),
+            })
+            .product()
+    }
+
+    /// Area (m²) of a face normal to axis `a` at index `idx` (the widths of the other two
+    /// axes' cells).
+    pub fn face_area(&self, a: usize, idx: [isize; 3]) -> f64 {
+        let (b, c) = ((a + 1) % 3, (a + 2) % 3);
+        self.cell_width(b, idx[b]) * self.cell_width(c, idx[c])
     }
 
     /// The inverse spacings of axis `a` the staggered operators use.
@@ -362,6 +383,7 @@ impl Grid {
             inv_width: range.clone().map(|i| 1.0 / self.cell_width(a, i)).collect(),
             inv_gap: range.map(|i| 1.0 / self.centre_gap(a, i)).collect(),
             ghost: self.ghost,
+            uniform_inverse: self.is_uniform_along(a).then_some(1.0 / self.h),
         }
     }
 

@@ -76,6 +76,27 @@ pub enum Lateral {
     Periodic,
 }
 
+/// A stretched grid around an isolated body: a uniform core of cells of size D/d_over_dx
+/// around the body and geometrically growing cells out to the domain's faces. Lengths in
+/// diameters from the body centre.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Stretching {
+    /// Uniform core: [upstream, downstream, lateral half-width] (D from the centre).
+    pub core: [f64; 3],
+    /// Largest ratio of neighbouring cell widths (1 < growth ≤ 1.5).
+    pub growth: f64,
+}
+
+impl Default for Stretching {
+    /// A core from 1.5 D upstream to 3 D downstream and ±1.5 D laterally, growth 1.1.
+    fn default() -> Self {
+        Stretching {
+            core: [1.5, 3.0, 1.5],
+            growth: 1.1,
+        }
+    }
+}
+
 /// Everything that defines an isolated-body run. Lengths in diameters, times in D/U.
 #[derive(Clone, Debug, Serialize)]
 pub struct IsolatedSetup {
@@ -111,6 +132,9 @@ pub struct IsolatedSetup {
     /// Centre held, rotation free (needs `shear`; excludes `spin`).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub free_rotation: bool,
+    /// A stretched grid (None: uniform cells of size D/d_over_dx everywhere).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stretching: Option<Stretching>,
 }
 
 impl IsolatedSetup {
@@ -148,6 +172,7 @@ impl IsolatedSetup {
             shear: None,
             spin: None,
             free_rotation: false,
+            stretching: None,
         }
     }
 
@@ -230,6 +255,38 @@ impl IsolatedSetup {
                 format!("shear {:?}, spin {:?}", self.shear, self.spin),
                 "a shear A ≠ 0 and no prescribed spin",
             ));
+        }
+        if let Some(st) = &self.stretching {
+            let [up, down, half] = st.core;
+            let lateral = if self.body == BodyKind::Sphere { 2 } else { 1 };
+            let half_limit = (1..=lateral)
+                .map(|a| 0.5 * self.domain[a])
+                .fold(f64::INFINITY, f64::min);
+            if !(up >= 1.0 && up <= self.upstream)
+                || !(down >= 1.0 && down <= self.domain[0] - self.upstream)
+                || !(half >= 1.0 && half <= half_limit)
+            {
+                return Err(invalid(
+                    "core",
+                    format!("{:?}", st.core),
+                    format!(
+                        "[upstream, downstream, half-width] of at least 1 D each, inside the \
+                         domain: upstream <= {}, downstream <= {}, half-width <= {half_limit} D",
+                        self.upstream,
+                        self.domain[0] - self.upstream
+                    ),
+                ));
+            }
+            if !(st.growth > 1.0 && st.growth <= 1.5) {
+                return Err(invalid("growth", st.growth, "1 < growth <= 1.5"));
+            }
+            if self.prandtl.is_some() {
+                return Err(invalid(
+                    "stretching",
+                    "with heat",
+                    "a uniform grid when the flow carries heat (--grid uniform)",
+                ));
+            }
         }
         if !(self.steady_tolerance > 0.0 && self.steady_tolerance < 1.0) {
             return Err(invalid(
@@ -442,18 +499,16 @@ impl IsolatedBody {
         setup.validate()?;
         let two_d = setup.body == BodyKind::Cylinder;
         let h = 1.0 / setup.d_over_dx;
-        let cells = |l: f64| (l / h).round().max(1.0) as usize;
-        let n = [
-            cells(setup.domain[0]),
-            cells(setup.domain[1]),
-            if two_d { 1 } else { cells(setup.domain[2]) },
-        ];
-        let grid = Grid::new(n, h)?.with_ghost_layers(2)?;
+        let grid = isolated_grid(&setup)?;
         let lengths = grid.lengths();
         // On the lateral mid-planes (the grid is mirror-symmetric about them, so a steady
         // wake carries no spurious lift); off the x grid lines by a fraction of a cell.
         let centre = [
-            setup.upstream + setup.subcell_offset * h,
+            match setup.stretching {
+                None => setup.upstream,
+                // The core's first face plus its upstream cells.
+                Some(st) => grid.uniform_extent(0)[0] + (st.core[0] / h).round() * h,
+            } + setup.subcell_offset * h,
             0.5 * lengths[1],
             0.5 * if two_d { h } else { lengths[2] },
         ];
@@ -729,7 +784,8 @@ impl IsolatedBody {
         let periodic = Axis::ALL.map(|a| self.fluid.boundary_conditions().is_periodic(a));
         let rear = self.centre[0] + 0.5;
         let step = 0.25 * grid.h;
-        let end = grid.lengths()[0] - 3.0 * grid.h;
+        // The kernel needs the uniform spacing: the search ends with the uniform core.
+        let end = grid.uniform_extent(0)[1] - 3.0 * grid.h;
         let sample = |x: f64| {
             immersed::interpolate(
                 grid,
@@ -765,6 +821,47 @@ impl IsolatedBody {
             0.0
         }
     }
+}
+
+/// The grid of an isolated-body run: uniform, or a uniform core around the body with
+/// geometric stretching out to the faces, mirror-symmetric about the lateral mid-planes.
+fn isolated_grid(setup: &IsolatedSetup) -> Result<Grid> {
+    let two_d = setup.body == BodyKind::Cylinder;
+    let h = 1.0 / setup.d_over_dx;
+    let cells = |l: f64| (l / h).round().max(1.0) as usize;
+    let grid = match setup.stretching {
+        None => {
+            let n = [
+                cells(setup.domain[0]),
+                cells(setup.domain[1]),
+                if two_d { 1 } else { cells(setup.domain[2]) },
+            ];
+            Grid::new(n, h)?
+        }
+        Some(st) => {
+            use crate::grid::AxisSpacing;
+            let [up, down, half] = st.core.map(cells);
+            let (up_len, down_len) = (up as f64 * h, down as f64 * h);
+            let x = AxisSpacing::stretched(
+                h,
+                up + down,
+                setup.upstream - up_len,
+                setup.domain[0] - setup.upstream - down_len,
+                st.growth,
+            )?;
+            let lateral = |l: f64| {
+                let side = 0.5 * l - half as f64 * h;
+                AxisSpacing::stretched(h, 2 * half, side, side, st.growth)
+            };
+            let z = if two_d {
+                AxisSpacing::uniform(1, h)
+            } else {
+                lateral(setup.domain[2])?
+            };
+            Grid::stretched(h, [x, lateral(setup.domain[1])?, z])?
+        }
+    };
+    grid.with_ghost_layers(2)
 }
 
 /// Means over the second half of an unsteady record: (C_d, its 95 % half-width, mean

@@ -43,6 +43,7 @@ impl Fluid {
             self.mean_flow.step_mean_driving_force
         )
         .map_err(|e| io(path, e))?;
+        write!(w, " spacing={}", spacing_fingerprint(g)).map_err(|e| io(path, e))?;
         for (b, k) in self.free_bodies() {
             for (key, v) in [
                 ("spin", k.angular_velocity),
@@ -305,6 +306,14 @@ fn read_checkpoint(path: &Path, grid: &Grid) -> Result<Checkpoint> {
             g.h
         )));
     }
+    // Checkpoints from before stretched grids carry no `spacing`: they are uniform.
+    let spacing = pairs.get("spacing").copied().unwrap_or("uniform");
+    if spacing != spacing_fingerprint(g) {
+        return Err(bad(format!(
+            "grid spacing {spacing} does not match this run's {}",
+            spacing_fingerprint(g)
+        )));
+    }
     let time = number("time")?;
     let steps = get("steps")?
         .parse()
@@ -450,8 +459,25 @@ fn read_checkpoint(path: &Path, grid: &Grid) -> Result<Checkpoint> {
     })
 }
 
+/// `uniform`, or for a stretched grid the cell counts of each axis's core and the domain
+/// lengths (enough to tell two stretched grids apart in practice).
+fn spacing_fingerprint(g: &Grid) -> String {
+    if g.is_uniform() {
+        return "uniform".into();
+    }
+    let lengths = g.lengths();
+    (0..3)
+        .map(|a| {
+            let core = g.uniform_core(a);
+            format!("{}-{}:{:.12e}", core.start, core.end, lengths[a])
+        })
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
 /// Write a legacy-VTK (binary, big-endian) snapshot: cell-centred velocity (face values
-/// averaged onto the centres) and pressure, on a uniform rectilinear lattice of cells.
+/// averaged onto the centres) and pressure, on the lattice of cell centres (structured
+/// points when uniform, a rectilinear grid with its coordinates when stretched).
 pub fn write_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
     let grid = fluid.grid();
     let file = std::fs::File::create(path).map_err(|e| io(path, e))?;
@@ -461,9 +487,27 @@ pub fn write_vtk(fluid: &Fluid, path: &Path) -> Result<()> {
     let mut out = || -> std::io::Result<()> {
         write!(
             w,
-            "# vtk DataFile Version 3.0\nibmdem t={:e} step={}\nBINARY\nDATASET STRUCTURED_POINTS\nDIMENSIONS {nx} {ny} {nz}\nORIGIN {:e} {:e} {:e}\nSPACING {:e} {:e} {:e}\nPOINT_DATA {}\n",
-            fluid.time(), fluid.steps(), lower[0], lower[1], lower[2], grid.h, grid.h, grid.h, grid.cells()
+            "# vtk DataFile Version 3.0\nibmdem t={:e} step={}\nBINARY\n",
+            fluid.time(),
+            fluid.steps()
         )?;
+        if grid.is_uniform() {
+            write!(
+                w,
+                "DATASET STRUCTURED_POINTS\nDIMENSIONS {nx} {ny} {nz}\nORIGIN {:e} {:e} {:e}\nSPACING {:e} {:e} {:e}\n",
+                lower[0], lower[1], lower[2], grid.h, grid.h, grid.h
+            )?;
+        } else {
+            write!(w, "DATASET RECTILINEAR_GRID\nDIMENSIONS {nx} {ny} {nz}\n")?;
+            for a in 0..3 {
+                writeln!(w, "{}_COORDINATES {} double", ["X", "Y", "Z"][a], grid.n[a])?;
+                for i in 0..grid.n[a] {
+                    w.write_all(&grid.centre(a, i as isize).to_be_bytes())?;
+                }
+                writeln!(w)?;
+            }
+        }
+        write!(w, "POINT_DATA {}\n", grid.cells())?;
         writeln!(w, "SCALARS pressure double 1\nLOOKUP_TABLE default")?;
         let p = fluid.pressure();
         for_cells(grid.n, |i, j, k| w.write_all(&p.at(i, j, k).to_be_bytes()))?;

@@ -426,6 +426,7 @@ impl ImmersedBoundaries {
             .enumerate()
             .filter(|(b, _)| select(*b, &bodies[*b]))
             .map(|(b, ((stencils, active), interior))| {
+                fits_uniform_core(grid, kernel, b, &bodies[b])?;
                 let near = fill_stencils(
                     grid,
                     periodic,
@@ -1036,8 +1037,8 @@ fn interior_faces(grid: &Grid, periodic: [bool; 3], body: &Body, heat: bool, out
             } else {
                 0.5
             };
-            let lo = ((body.centre[a] - grid.origin[a] - r - h) / h - offset).floor() as isize;
-            let hi = ((body.centre[a] - grid.origin[a] + r + h) / h - offset).ceil() as isize;
+            let lo = (grid.cell_coordinate(a, body.centre[a] - r - h) - offset).floor() as isize;
+            let hi = (grid.cell_coordinate(a, body.centre[a] + r + h) - offset).ceil() as isize;
             lo..=hi
         };
         for k in range(2) {
@@ -1099,6 +1100,32 @@ fn interior_faces(grid: &Grid, periodic: [bool; 3], body: &Body, heat: bool, out
             1.0
         };
     }
+}
+
+/// On a stretched axis a body, its markers' kernel stencils and the cells of its interior
+/// must lie inside the uniform core (the kernels and the volume fractions assume the
+/// spacing h).
+fn fits_uniform_core(grid: &Grid, kernel: Kernel, b: usize, body: &Body) -> Result<()> {
+    for a in (0..3).filter(|&a| !grid.is_uniform_along(a)) {
+        let reach = body.shape.radius() + (0.5 * kernel.width() as f64 + 1.0) * grid.h;
+        let [lo, hi] = grid.uniform_extent(a);
+        let x = body.centre[a];
+        if x - reach < lo || x + reach > hi {
+            return Err(invalid(
+                "body centre",
+                format!("{:?} (body {b})", body.centre),
+                format!(
+                    "{:.4e} <= {} <= {:.4e} m: the body and its kernel stencils ({reach:.4e} m \
+                     from the centre) must stay inside the uniform core of the stretched {} axis",
+                    lo + reach,
+                    ["x", "y", "z"][a],
+                    hi - reach,
+                    ["x", "y", "z"][a]
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// A body may come close to a bounded face (the kernel is renormalised there) but not

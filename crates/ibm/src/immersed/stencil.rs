@@ -165,7 +165,7 @@ fn axis_stencil(
         return Some((0, [1.0, 0.0, 0.0, 0.0]));
     }
     let offset = if normal { 1.0 } else { 0.5 };
-    let s = (x - grid.origin[a]) / grid.h - offset;
+    let s = grid.cell_coordinate(a, x) - offset;
     let (first, mut w) = kernel.stencil(s);
     if !periodic {
         let g = grid.ghost as isize;
