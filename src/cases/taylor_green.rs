@@ -99,6 +99,61 @@ pub fn spatial_convergence(ns: &[usize]) -> ibm::Result<ConvergenceReport> {
     })
 }
 
+/// Growth ratio of the stretched Taylor–Green grid at n = 16; finer grids double the
+/// stretched cells and refine the same mapping.
+pub const STRETCHED_GROWTH_AT_16: f64 = 1.1;
+
+/// The 2-D vortex in the quarter box [0, π]², whose four faces are free-slip symmetry
+/// lines of the exact solution (u = 0 and ∂v/∂x = 0 at x = 0, π; likewise in y), on a
+/// grid stretched in x and y: a uniform core over the middle half (n/2 cells of π/n) and
+/// geometric growth out to the faces.
+pub fn stretched_vortex_2d(n: usize, time_step: TimeStepControl) -> ibm::Result<Fluid> {
+    use ibm::grid::AxisSpacing;
+    let h = PI / n as f64;
+    // As many stretched cells as growth 1.1 needs at n = 16, scaled with n: every grid
+    // of the family samples the same mapping.
+    let coarse = AxisSpacing::stretched(PI / 16.0, 8, 0.25 * PI, 0.25 * PI, STRETCHED_GROWTH_AT_16)?;
+    let side = (coarse.cells() - 8) / 2 * n / 16;
+    let axis = || AxisSpacing::with_stretched_cells(h, n / 2, [side; 2], [0.25 * PI; 2]);
+    let grid = Grid::stretched(h, [axis(), axis(), AxisSpacing::uniform(1, h)])?;
+    let params = FluidParams {
+        density: 1.0,
+        viscosity: NU,
+        diffusion: Diffusion::Explicit,
+        time_step,
+        ..Default::default()
+    };
+    let bcs = BoundaryConditions::periodic()
+        .with_both(Axis::X, ibm::VelocityBc::FreeSlip)
+        .with_both(Axis::Y, ibm::VelocityBc::FreeSlip);
+    let mut fluid = Fluid::new(grid, bcs, params)?;
+    fluid.set_velocity(|c, x| exact_velocity(c, x, 0.0));
+    fluid.set_pressure(|x| 0.25 * ((2.0 * x[0]).cos() + (2.0 * x[1]).cos()));
+    Ok(fluid)
+}
+
+/// [`spatial_convergence`] on the stretched quarter box ([`stretched_vortex_2d`]).
+pub fn stretched_convergence(ns: &[usize]) -> ibm::Result<ConvergenceReport> {
+    for &n in ns {
+        super::check_count("n", n, 16, 2048)?;
+    }
+    let cfl = 0.2;
+    let mut errors = Vec::new();
+    for &n in ns {
+        let mut fluid = stretched_vortex_2d(n, TimeStepControl::adaptive(cfl))?;
+        fluid.advance_to(FINAL_TIME)?;
+        errors.push(l2_error(&fluid, FINAL_TIME));
+    }
+    Ok(ConvergenceReport {
+        n: ns.to_vec(),
+        order: observed_orders(ns, &errors),
+        error_l2: errors,
+        final_time: FINAL_TIME,
+        nu: NU,
+        cfl,
+    })
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct TemporalReport {
     pub dt: Vec<f64>,

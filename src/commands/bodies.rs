@@ -128,8 +128,25 @@ pub struct IsolatedArgs {
     /// and `omega_ratio` = ω_z / (−G/2).
     #[arg(long, requires = "shear")]
     free_rotation: bool,
+    /// Cells: `uniform` (D/h everywhere) or `stretched` (a uniform core around the body,
+    /// geometric growth out to the faces; momentum only, no --pr).
+    #[arg(long, value_enum, default_value_t = GridArg::Uniform)]
+    grid: GridArg,
+    /// With --grid stretched: the uniform core, UP,DOWN,HALF diameters upstream of,
+    /// downstream of and to each side of the centre (default 1.5,3,1.5).
+    #[arg(long, value_delimiter = ',')]
+    core: Option<Vec<f64>>,
+    /// With --grid stretched: the largest ratio of neighbouring cell widths (default 1.1).
+    #[arg(long)]
+    growth: Option<f64>,
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum GridArg {
+    Uniform,
+    Stretched,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -171,6 +188,20 @@ impl IsolatedArgs {
         s.shear = self.shear;
         s.spin = self.spin;
         s.free_rotation = self.free_rotation;
+        if self.grid == GridArg::Stretched {
+            let mut st = ibm::isolated::Stretching::default();
+            if let Some(core) = &self.core {
+                st.core = core.as_slice().try_into().map_err(|_| {
+                    format!("--core {core:?}: give UP,DOWN,HALF in diameters (three numbers)")
+                })?;
+            }
+            if let Some(g) = self.growth {
+                st.growth = g;
+            }
+            s.stretching = Some(st);
+        } else if self.core.is_some() || self.growth.is_some() {
+            return Err("--core and --growth shape a stretched grid: add --grid stretched".into());
+        }
         Ok(s)
     }
 }

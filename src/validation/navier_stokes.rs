@@ -44,6 +44,12 @@ pub fn cases() -> Vec<Case> {
             run: taylor_green_space,
         },
         Case {
+            name: "taylor-green-stretched",
+            tier: Tier::Quick,
+            description: "2-D Taylor–Green vortex in a free-slip quarter box stretched in x and y (growth 1.1 at n 16): spatial order of the velocity error at t = 1",
+            run: taylor_green_stretched,
+        },
+        Case {
             name: "taylor-green-time",
             tier: Tier::Quick,
             description: "2-D Taylor–Green vortex, temporal self-convergence (Crank–Nicolson second order, explicit RK3 third)",
@@ -361,6 +367,35 @@ fn poisson_manufactured() -> Result<Vec<Row>> {
         );
     }
     Ok(rows)
+}
+
+fn taylor_green_stretched() -> Result<Vec<Row>> {
+    let start = Instant::now();
+    // Each grid doubles the previous one's stretched cells (one mapping refined).
+    let ns = [32, 64, 128];
+    let r = taylor_green::stretched_convergence(&ns)?;
+    let bound = analytic("taylor_green_2d.min_spatial_order")?;
+    let wall = start.elapsed().as_secs_f64();
+    Ok(r.order
+        .iter()
+        .enumerate()
+        .map(|(i, &order)| {
+            Row::new(
+                format!(
+                    "observed order n {} → {} (error {:.2e} → {:.2e})",
+                    ns[i],
+                    ns[i + 1],
+                    r.error_l2[i],
+                    r.error_l2[i + 1]
+                ),
+                order,
+                Criterion::at_least(bound),
+                "exact solution (Taylor & Green 1937); second-order operators on the stretched grid",
+            )
+            .resolution(format!("core π/{}", ns[i + 1]))
+            .wall_s(wall)
+        })
+        .collect())
 }
 
 fn taylor_green_space() -> Result<Vec<Row>> {

@@ -104,13 +104,32 @@ impl AxisSpacing {
                 return Err(invalid(name, extent, "a finite length ≥ 0 m"));
             }
         }
-        let below = geometric_widths(h, low, max_growth);
-        let above = geometric_widths(h, high, max_growth);
+        let cells = |extent: f64| geometric_cells(h, extent, max_growth);
+        Ok(AxisSpacing::with_stretched_cells(
+            h,
+            core_cells,
+            [cells(low), cells(high)],
+            [low, high],
+        ))
+    }
+
+    /// `core_cells` cells of size `h` (m) and exactly `cells[0]` and `cells[1]` geometric
+    /// cells covering `extents[0]` below and `extents[1]` above the core (m), each side's
+    /// ratio found by bisection (cells of size h where that already overshoots). Doubling
+    /// every count and halving `h` refines one smooth mapping (the ratio tends to its
+    /// square root): the family a convergence study needs.
+    pub fn with_stretched_cells(
+        h: f64,
+        core_cells: usize,
+        cells: [usize; 2],
+        extents: [f64; 2],
+    ) -> Self {
+        let [below, above] = [0, 1].map(|s| geometric_widths(h, extents[s], cells[s]));
         let mut widths: Vec<f64> = below.iter().rev().copied().collect();
         let first = widths.len();
         widths.extend(std::iter::repeat_n(h, core_cells));
         widths.extend(above);
-        Ok(AxisSpacing::new(widths, first..first + core_cells))
+        AxisSpacing::new(widths, first..first + core_cells)
     }
 
     pub fn cells(&self) -> usize {
@@ -136,25 +155,40 @@ impl AxisSpacing {
     }
 }
 
-/// Widths `h r, h r², …, h r^m` covering at least `extent` (m): `m` is the fewest cells
-/// that reach it at ratio `max_growth`, and `r ≤ max_growth` makes the sum exactly
-/// `extent` (bisection) unless `m` cells of size `h` already overshoot it.
-fn geometric_widths(h: f64, extent: f64, max_growth: f64) -> Vec<f64> {
+fn geometric_sum(h: f64, r: f64, m: usize) -> f64 {
+    (1..=m).map(|k| h * r.powi(k as i32)).sum()
+}
+
+/// The fewest cells `h r, h r², …` at ratio `max_growth` that reach `extent` (m).
+fn geometric_cells(h: f64, extent: f64, max_growth: f64) -> usize {
     if extent <= 0.0 {
-        return Vec::new();
+        return 0;
     }
-    let sum = |r: f64, m: usize| (1..=m).map(|k| h * r.powi(k as i32)).sum::<f64>();
     let mut m = 1;
-    while sum(max_growth, m) < extent {
+    while geometric_sum(h, max_growth, m) < extent {
         m += 1;
     }
+    m
+}
+
+/// Widths `h r, h r², …, h r^m` whose sum is exactly `extent` (m), by bisection on `r`,
+/// unless `m` cells of size `h` already overshoot it (then `r` = 1).
+fn geometric_widths(h: f64, extent: f64, m: usize) -> Vec<f64> {
+    if m == 0 || !(extent > 0.0 && extent.is_finite()) {
+        return Vec::new();
+    }
+    let sum = |r: f64| geometric_sum(h, r, m);
     let ratio = if m as f64 * h >= extent {
         1.0
     } else {
-        let (mut lo, mut hi) = (1.0, max_growth);
-        for _ in 0..100 {
+        let mut hi = 2.0;
+        while sum(hi) < extent {
+            hi *= 2.0;
+        }
+        let mut lo = 1.0;
+        for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if sum(mid, m) < extent {
+            if sum(mid) < extent {
                 lo = mid;
             } else {
                 hi = mid;
