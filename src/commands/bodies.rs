@@ -93,10 +93,12 @@ pub struct IsolatedArgs {
     /// Cells per diameter.
     #[arg(long, default_value_t = 16.0)]
     d_over_dx: f64,
-    /// Domain extents in diameters, LX,LY[,LZ] (default sphere 15,10,10; cylinder 120,80).
+    /// Domain extents in diameters, LX,LY[,LZ] (default sphere 30,20,20 stretched or
+    /// 15,10,10 uniform; cylinder 120,80).
     #[arg(long, value_delimiter = ',')]
     domain: Option<Vec<f64>>,
-    /// Inflow face to body centre, in diameters (default sphere 5, cylinder 40).
+    /// Inflow face to body centre, in diameters (default sphere 10 stretched or 5 uniform,
+    /// at most a third of LX; cylinder 40).
     #[arg(long)]
     upstream: Option<f64>,
     #[arg(long, value_enum, default_value_t = LateralArg::FreeSlip)]
@@ -128,17 +130,25 @@ pub struct IsolatedArgs {
     /// and `omega_ratio` = ω_z / (−G/2).
     #[arg(long, requires = "shear")]
     free_rotation: bool,
-    /// Cells: `uniform` (D/h everywhere) or `stretched` (a uniform core around the body,
-    /// geometric growth out to the faces; momentum only, no --pr).
-    #[arg(long, value_enum, default_value_t = GridArg::Uniform)]
-    grid: GridArg,
+    /// Cells: `stretched` (a uniform core of D/h cells around the body, geometric growth
+    /// out to the faces; the default) or `uniform` (D/h everywhere; the default with --pr,
+    /// which needs it).
+    #[arg(long, value_enum)]
+    grid: Option<GridArg>,
     /// With --grid stretched: the uniform core, UP,DOWN,HALF diameters upstream of,
-    /// downstream of and to each side of the centre (default 1.5,3,1.5).
+    /// downstream of and to each side of the centre (default 1,2.5,1).
     #[arg(long, value_delimiter = ',')]
     core: Option<Vec<f64>>,
     /// With --grid stretched: the largest ratio of neighbouring cell widths (default 1.1).
     #[arg(long)]
     growth: Option<f64>,
+    /// Grid sequencing: first run at this coarser D/h to steady, then start the
+    /// --d-over-dx run from its flow (not with --pr); 0 turns it off. Default: D/h / 2 on
+    /// a stretched grid with D/h >= 12 for a plain stream whose wake is steady (sphere
+    /// Re <= 200, below the first bifurcation at 210, Johnson & Patel 1999; cylinder
+    /// Re <= 45, below shedding at 47, Williamson 1996), otherwise off.
+    #[arg(long)]
+    coarse_d_over_dx: Option<f64>,
     #[arg(long)]
     json: bool,
 }
@@ -158,7 +168,15 @@ enum LateralArg {
 impl IsolatedArgs {
     fn setup(&self, body: ibm::isolated::BodyKind) -> Result<ibm::isolated::IsolatedSetup, String> {
         use ibm::isolated::{BodyKind, IsolatedSetup, Lateral};
-        let mut s = IsolatedSetup::new(body, self.re, self.d_over_dx);
+        let grid = self.grid.unwrap_or(if self.pr.is_some() {
+            GridArg::Uniform
+        } else {
+            GridArg::Stretched
+        });
+        let mut s = match grid {
+            GridArg::Stretched => IsolatedSetup::stretched(body, self.re, self.d_over_dx),
+            GridArg::Uniform => IsolatedSetup::new(body, self.re, self.d_over_dx),
+        };
         if let Some(d) = &self.domain {
             let wanted = if body == BodyKind::Sphere { 3 } else { 2 };
             if d.len() != wanted {
@@ -188,8 +206,8 @@ impl IsolatedArgs {
         s.shear = self.shear;
         s.spin = self.spin;
         s.free_rotation = self.free_rotation;
-        if self.grid == GridArg::Stretched {
-            let mut st = ibm::isolated::Stretching::default();
+        if grid == GridArg::Stretched {
+            let mut st = s.stretching.unwrap_or_default();
             if let Some(core) = &self.core {
                 st.core = core.as_slice().try_into().map_err(|_| {
                     format!("--core {core:?}: give UP,DOWN,HALF in diameters (three numbers)")
@@ -202,8 +220,31 @@ impl IsolatedArgs {
         } else if self.core.is_some() || self.growth.is_some() {
             return Err("--core and --growth shape a stretched grid: add --grid stretched".into());
         }
+        s.coarse_d_over_dx = match self.coarse_d_over_dx {
+            Some(d) if d == 0.0 => None,
+            Some(d) => Some(d),
+            None => automatic_sequencing(&s),
+        };
         Ok(s)
     }
+}
+
+/// The default coarse stage (see `--coarse-d-over-dx`): half the resolution, when the
+/// run is stretched, fine, a plain stream, steady by the wake's first instability, and the
+/// coarse set-up valid (its resolution rules).
+fn automatic_sequencing(s: &ibm::isolated::IsolatedSetup) -> Option<f64> {
+    use ibm::isolated::BodyKind;
+    let steady_limit = match s.body {
+        BodyKind::Sphere => 200.0,
+        BodyKind::Cylinder => 45.0,
+    };
+    let plain = s.shear.is_none() && s.spin.is_none() && !s.free_rotation && s.prandtl.is_none();
+    if s.stretching.is_none() || s.d_over_dx < 12.0 || !plain || s.re > steady_limit {
+        return None;
+    }
+    let mut coarse = s.clone();
+    coarse.d_over_dx = 0.5 * s.d_over_dx;
+    coarse.validate().ok().map(|_| coarse.d_over_dx)
 }
 
 /// Run an isolated body, reporting progress every 5 D/U on stderr.

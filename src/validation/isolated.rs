@@ -28,6 +28,18 @@ pub fn cases() -> Vec<Case> {
             run: sphere_convergence,
         },
         Case {
+            name: "sphere-stretched",
+            tier: Tier::Quick,
+            description: "sphere at Re 100, D/h 6, 12 × 6 × 6 D: the stretched grid (uniform core 1, 2.5, 1 D, growth 1.1) against the uniform grid of the same box",
+            run: sphere_stretched,
+        },
+        Case {
+            name: "stretched-targets",
+            tier: Tier::Full,
+            description: "issue-16 targets: the stretched sphere's domain at D/h 8 (15, 30, 60 D long), Re 100 at D/h 16 (sequenced from D/h 8) against Fornberg, the cylinder at Re 40 stretched vs uniform (D/h 8, 120 × 80 D) and at D/h 20",
+            run: stretched_targets,
+        },
+        Case {
             name: "sphere-d16",
             tier: Tier::Full,
             description: "sphere at Re 100 (D/h 8, 12, 16) and Re 200 (D/h 16) in the default 15 × 10 × 10 D box against Fornberg (issue-4 acceptance)",
@@ -248,6 +260,109 @@ fn sphere_convergence() -> Result<Vec<Row>> {
         }
         .rows(),
     );
+    Ok(rows)
+}
+
+/// The stretched default set-up ([`IsolatedSetup::stretched`]) in `domain` with
+/// `upstream` diameters and optional grid sequencing.
+fn run_stretched(
+    body: BodyKind,
+    re: f64,
+    d_over_dx: f64,
+    domain: Option<([f64; 3], f64)>,
+    coarse: Option<f64>,
+) -> Result<IsolatedReport> {
+    let mut setup = IsolatedSetup::stretched(body, re, d_over_dx);
+    if let Some((domain, upstream)) = domain {
+        setup.domain = domain;
+        setup.upstream = upstream;
+    }
+    setup.coarse_d_over_dx = coarse;
+    Ok(IsolatedBody::new(setup)?.run(|_, _| {})?)
+}
+
+fn sphere_stretched() -> Result<Vec<Row>> {
+    let tolerance = table("stretched.tolerance_grid")?;
+    let (domain, upstream) = ([12.0, 6.0, 6.0], 4.0);
+    let uniform = run(BodyKind::Sphere, 100.0, 6.0, domain, upstream)?;
+    let stretched = run_stretched(BodyKind::Sphere, 100.0, 6.0, Some((domain, upstream)), None)?;
+    Ok(vec![
+        row(
+            format!(
+                "C_d, Re 100, stretched ({} cells; uniform {} cells: C_d {:.5})",
+                stretched.cells, uniform.cells, uniform.cd
+            ),
+            stretched.cd,
+            Criterion::relative(uniform.cd, tolerance),
+            "the uniform grid of the same box and core resolution",
+            &stretched,
+        ),
+        row(
+            "marker slip max / U, stretched",
+            stretched.marker_slip_max,
+            Criterion::at_most(2.0 * uniform.marker_slip_max),
+            "twice the uniform grid's (the body sees the same core cells)",
+            &stretched,
+        ),
+    ])
+}
+
+fn stretched_targets() -> Result<Vec<Row>> {
+    let domain_tolerance = table("stretched.tolerance_domain")?;
+    let mut rows = Vec::new();
+    // The sphere's domain at D/h 8: 15 × 10 × 10, 30 × 20 × 20 (the default), 60 × 40 × 40 D.
+    let boxes = [([15.0, 10.0, 10.0], 5.0), ([30.0, 20.0, 20.0], 10.0), ([60.0, 40.0, 40.0], 20.0)];
+    let runs = boxes
+        .iter()
+        .map(|&b| run_stretched(BodyKind::Sphere, 100.0, 8.0, Some(b), None))
+        .collect::<Result<Vec<_>>>()?;
+    let largest = runs[2].cd;
+    for (i, r) in runs.iter().enumerate().take(2) {
+        let criterion = if i == 1 {
+            Criterion::relative(largest, domain_tolerance)
+        } else {
+            Criterion::recorded(Some(largest))
+        };
+        rows.push(row(
+            format!("C_d, Re 100, against the 60 × 40 × 40 D box (C_d {largest:.5})"),
+            r.cd,
+            criterion,
+            "the same stretched run in a 60 × 40 × 40 D box",
+            r,
+        ));
+    }
+    let cd100 =
+        fornberg_cd(100.0).ok_or_else(|| super::Error::Reference("Fornberg Re 100".into()))?;
+    let fine = run_stretched(BodyKind::Sphere, 100.0, 16.0, None, Some(8.0))?;
+    rows.push(row(
+        format!(
+            "C_d, Re 100, D/h 16 stretched, sequenced from D/h 8 ({:.0} s in all)",
+            fine.wall_s
+        ),
+        fine.cd,
+        Criterion::relative(cd100, table("stretched.tolerance_d16")?),
+        FORNBERG,
+        &fine,
+    ));
+    // The cylinder: stretched against uniform in the default 120 × 80 D box, then D/h 20.
+    let (re, cd, _) = dennis_chang(1)?;
+    let uniform = run(BodyKind::Cylinder, re, 8.0, [120.0, 80.0, 0.0], 40.0)?;
+    let stretched = run_stretched(BodyKind::Cylinder, re, 8.0, None, None)?;
+    rows.push(row(
+        format!("C_d, Re 40, D/h 8 stretched (uniform 120 × 80 D: {:.5})", uniform.cd),
+        stretched.cd,
+        Criterion::relative(uniform.cd, table("stretched.tolerance_cylinder")?),
+        "the uniform 120 × 80 D grid at the same D/h",
+        &stretched,
+    ));
+    let fine = run_stretched(BodyKind::Cylinder, re, 20.0, None, None)?;
+    rows.push(row(
+        format!("C_d, Re 40, D/h 20 stretched ({:.0} s)", fine.wall_s),
+        fine.cd,
+        Criterion::recorded(Some(cd)),
+        DENNIS_CHANG,
+        &fine,
+    ));
     Ok(rows)
 }
 

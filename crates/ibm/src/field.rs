@@ -1,6 +1,6 @@
 //! Scalar fields on the grid, stored as one `Vec<f64>` with ghost layers, x fastest.
 
-use crate::grid::Grid;
+use crate::grid::{Grid, Location};
 use rayon::prelude::*;
 
 /// A scalar field of `(n0 + 2g) × (n1 + 2g) × (n2 + 2g)` values, `g` ghost layers.
@@ -73,6 +73,50 @@ impl Field {
     #[inline(always)]
     pub fn at(&self, i: isize, j: isize, k: isize) -> f64 {
         self.data[self.idx(i, j, k)]
+    }
+
+    /// The field (at `location` on `grid`, ghosts filled) at the point `x` (m), by
+    /// trilinear interpolation between its stored points (uniform or stretched; points
+    /// beyond the outermost ghosts take the nearest value). For moving a flow between
+    /// grids (grid sequencing), not for the IBM, whose kernels interpolate.
+    pub fn sample(&self, grid: &Grid, location: Location, x: [f64; 3]) -> f64 {
+        let brackets = [0, 1, 2].map(|a| {
+            let n = grid.n[a] as isize;
+            if n == 1 {
+                return (0, 0.0);
+            }
+            let point = |i: isize| match location {
+                Location::Face(f) if f.index() == a => grid.face(a, i),
+                _ => grid.centre(a, i),
+            };
+            // The last index whose point is at or below x, within the first ghosts.
+            let (mut lo, mut hi) = (-1isize, n);
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                if point(mid) <= x[a] {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let t = (x[a] - point(lo)) / (point(lo + 1) - point(lo));
+            (lo, t.clamp(0.0, 1.0))
+        });
+        let mut value = 0.0;
+        for corner in 0..8 {
+            let mut weight = 1.0;
+            let mut idx = [0isize; 3];
+            for a in 0..3 {
+                let (i0, t) = brackets[a];
+                let upper = corner >> a & 1 == 1;
+                weight *= if upper { t } else { 1.0 - t };
+                idx[a] = i0 + isize::from(upper && t > 0.0);
+            }
+            if weight != 0.0 {
+                value += weight * self.at(idx[0], idx[1], idx[2]);
+            }
+        }
+        value
     }
 
     #[inline(always)]

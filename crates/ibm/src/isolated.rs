@@ -88,10 +88,12 @@ pub struct Stretching {
 }
 
 impl Default for Stretching {
-    /// A core from 1.5 D upstream to 3 D downstream and ±1.5 D laterally, growth 1.1.
+    /// A core from 1 D upstream to 2.5 D downstream (the recirculation of a steady
+    /// sphere wake to Re 200) and ±1 D laterally, growth 1.1. At Re 100, D/h 8 in a
+    /// 30 × 20 × 20 D box, C_d moves by 0.08 % between this core and [1.5, 3, 1.5] D.
     fn default() -> Self {
         Stretching {
-            core: [1.5, 3.0, 1.5],
+            core: [1.0, 2.5, 1.0],
             growth: 1.1,
         }
     }
@@ -135,6 +137,12 @@ pub struct IsolatedSetup {
     /// A stretched grid (None: uniform cells of size D/d_over_dx everywhere).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stretching: Option<Stretching>,
+    /// Grid sequencing: first run the same set-up at this coarser D/h to a steady state
+    /// (or `max_time`), then start this grid from its flow, interpolated (None: start
+    /// from the oncoming stream). For steady wakes; the fine run still has to meet the
+    /// steady criterion on its own grid.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coarse_d_over_dx: Option<f64>,
 }
 
 impl IsolatedSetup {
@@ -173,7 +181,22 @@ impl IsolatedSetup {
             spin: None,
             free_rotation: false,
             stretching: None,
+            coarse_d_over_dx: None,
         }
+    }
+
+    /// The stretched default ([`Stretching::default`]): the sphere in a 30 × 20 × 20 D box
+    /// with 10 D upstream, where the domain changes C_d at Re 100 by 0.17 % against a
+    /// 60 × 40 × 40 D box (15 × 10 × 10 D: 1.0 %; README), at a quarter of the uniform
+    /// 15 × 10 × 10 D grid's cells; the cylinder in the uniform default's 120 × 80 D.
+    pub fn stretched(body: BodyKind, re: f64, d_over_dx: f64) -> Self {
+        let mut setup = IsolatedSetup::new(body, re, d_over_dx);
+        if body == BodyKind::Sphere {
+            setup.domain = [30.0, 20.0, 20.0];
+            setup.upstream = 10.0;
+        }
+        setup.stretching = Some(Stretching::default());
+        setup
     }
 
     /// Frontal area over the cross-section of the domain (D²π/4 / (L_y L_z) or D / L_y).
@@ -288,6 +311,23 @@ impl IsolatedSetup {
                 ));
             }
         }
+        if let Some(coarse) = self.coarse_d_over_dx {
+            crate::resolution::check_d_over_dx(coarse)?;
+            if !(coarse < self.d_over_dx) {
+                return Err(invalid(
+                    "coarse_d_over_dx",
+                    coarse,
+                    format!("fewer cells per diameter than the run's {}", self.d_over_dx),
+                ));
+            }
+            if self.prandtl.is_some() {
+                return Err(invalid(
+                    "coarse_d_over_dx",
+                    coarse,
+                    "none when the flow carries heat (the temperature is not carried over)",
+                ));
+            }
+        }
         if !(self.steady_tolerance > 0.0 && self.steady_tolerance < 1.0) {
             return Err(invalid(
                 "steady_tolerance",
@@ -361,8 +401,12 @@ pub struct IsolatedReport {
     pub divergence: f64,
     pub dt: f64,
     pub wall_s: f64,
-    /// Where the step time went (fractions of the total).
+    /// Where the step time went (fractions of the total; this grid's steps).
     pub time_shares: TimeShares,
+    /// With grid sequencing: the coarse run this one started from (its wall time is
+    /// included in `wall_s`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coarse: Option<CoarseStage>,
     /// With heat: the Péclet number Re Pr, the Nusselt number (mean over the averaging
     /// window when unsteady), its 95 % half-width and the reference temperature's name.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -379,6 +423,18 @@ pub struct IsolatedReport {
     /// say by how much.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub temperature_range: Option<[f64; 2]>,
+}
+
+/// The coarse stage of a grid-sequenced run.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct CoarseStage {
+    pub d_over_dx: f64,
+    pub cd: f64,
+    pub steady: bool,
+    pub time: f64,
+    pub steps: u64,
+    pub cells: usize,
+    pub wall_s: f64,
 }
 
 /// Fractions of the step time per stage of the algorithm.
@@ -596,6 +652,35 @@ impl IsolatedBody {
     pub fn setup(&self) -> &IsolatedSetup {
         &self.setup
     }
+
+    /// Grid sequencing: run the set-up at `d_over_dx` cells per diameter, then take its
+    /// velocity and pressure, trilinearly interpolated, as this run's initial state.
+    fn start_from_coarse(
+        &mut self,
+        d_over_dx: f64,
+        progress: &mut dyn FnMut(f64, f64),
+    ) -> Result<CoarseStage> {
+        let mut setup = self.setup.clone();
+        setup.d_over_dx = d_over_dx;
+        setup.coarse_d_over_dx = None;
+        let mut coarse = IsolatedBody::new(setup)?;
+        let report = coarse.run(progress)?;
+        let (grid, velocity) = (coarse.fluid.grid(), coarse.fluid.velocity());
+        self.fluid
+            .set_velocity(|a, x| velocity[a.index()].sample(grid, Location::Face(a), x));
+        let pressure = coarse.fluid.pressure();
+        self.fluid
+            .set_pressure(|x| pressure.sample(grid, Location::Centre, x));
+        Ok(CoarseStage {
+            d_over_dx,
+            cd: report.cd,
+            steady: report.steady,
+            time: report.time,
+            steps: report.steps,
+            cells: report.cells,
+            wall_s: report.wall_s,
+        })
+    }
     pub fn fluid(&self) -> &Fluid {
         &self.fluid
     }
@@ -651,6 +736,17 @@ impl IsolatedBody {
     /// step.
     pub fn run(&mut self, mut progress: impl FnMut(f64, f64)) -> Result<IsolatedReport> {
         let start = Instant::now();
+        let coarse = match self.setup.coarse_d_over_dx {
+            Some(d) if self.fluid.steps() == 0 => Some(self.start_from_coarse(d, &mut progress)?),
+            _ => None,
+        };
+        // After sequencing the flow is developed: the steady test may start once the
+        // interpolation transient (the boundary layer thinning to this grid) has had 2 D/U.
+        let min_time = if coarse.is_some() {
+            2.0
+        } else {
+            self.setup.min_time.max(1.0)
+        };
         self.fluid.reset_timings();
         let t0 = self.fluid.time();
         let mut record: Vec<(f64, [f64; 4])> = Vec::new();
@@ -663,7 +759,7 @@ impl IsolatedBody {
             let c = self.coefficients();
             record.push((t, c));
             progress(t, c[0]);
-            if t < self.setup.min_time.max(1.0) {
+            if t < min_time {
                 continue;
             }
             // Coefficients one D/U ago.
@@ -743,6 +839,7 @@ impl IsolatedBody {
             dt,
             wall_s: start.elapsed().as_secs_f64(),
             time_shares: TimeShares::of(&self.fluid.timings()),
+            coarse,
             pe: self.setup.prandtl.map(|pr| pr * self.setup.re),
             nusselt: heat.then_some(nusselt.0),
             nusselt_ci95: heat.then_some(nusselt.1),

@@ -85,6 +85,11 @@ struct PlaneScratch {
 
 /// Fast solver of `σ x + c ∇²_h x = f`; see the module documentation.
 pub struct SpectralSolver {
+    /// The problem as given.
+    given: Problem,
+    /// The problem as solved: a flat (2-D) problem, one unknown in z, is solved with y
+    /// and z swapped — the same memory layout — so that y gets the tridiagonal solve
+    /// (no transform at all, whatever its spacing) instead of a transform.
     problem: Problem,
     op: Operator,
     x: LineSolve,
@@ -99,11 +104,19 @@ pub struct SpectralSolver {
     /// κ_x κ_y W_x W_y: the (0,0) coefficient of the x–y transform of f, per unit of its
     /// x–y volume-weighted mean (W the line lengths).
     zero_mode_norm: f64,
+    /// The product of a dense x transform (the whole array; empty when x is uniform).
+    x_product: Vec<f64>,
 }
 
 impl SpectralSolver {
-    pub fn new(problem: Problem, op: Operator) -> Result<Self, PoissonError> {
+    pub fn new(given: Problem, op: Operator) -> Result<Self, PoissonError> {
         check_definite(op)?;
+        let mut problem = given.clone();
+        if problem.shape[2] == 1 && problem.shape[1] > 1 {
+            problem.shape.swap(1, 2);
+            problem.lines.swap(1, 2);
+            problem.widths.swap(1, 2);
+        }
         let [nx, ny, _] = problem.shape;
         let x = LineSolve::new(&problem, 0)?;
         let y = LineSolve::new(&problem, 1)?;
@@ -129,7 +142,13 @@ impl SpectralSolver {
             * y.zero_mode_scale(&y_op)
             * x_op.weights.iter().sum::<f64>()
             * y_op.weights.iter().sum::<f64>();
+        let x_product = match x {
+            LineSolve::Dense(_) => vec![0.0; problem.len()],
+            LineSolve::Fast(_) => Vec::new(),
+        };
         Ok(SpectralSolver {
+            x_product,
+            given,
             problem,
             op,
             x,
@@ -149,15 +168,38 @@ impl SpectralSolver {
         Ok(())
     }
 
+    /// The x and y transforms (forward: x then y; backward: y then x). A dense x
+    /// transform is one matrix product over the whole array (`nx × ny nz`, faer's
+    /// parallel GEMM, far more efficient than a product per plane, and the only parallel
+    /// form in 2-D); everything else runs per z-plane, the planes in parallel.
+    fn transform_xy(&mut self, data: &mut [f64], forward: bool) {
+        if !forward {
+            self.plane_stage(data, false);
+        }
+        if let LineSolve::Dense(t) = &self.x {
+            let nx = self.problem.shape[0];
+            let rest = data.len() / nx;
+            let m = if forward { &t.forward } else { &t.backward };
+            let out = MatMut::from_column_major_slice_mut(&mut self.x_product, nx, rest);
+            let d = MatRef::from_column_major_slice(data, nx, rest);
+            matmul(out, Accum::Replace, m, d, 1.0, Par::rayon(0));
+            data.copy_from_slice(&self.x_product);
+        }
+        if forward {
+            self.plane_stage(data, true);
+        }
+    }
+
+    /// Per z-plane (in parallel): the fast x transforms of the rows and the y transform.
     fn plane_stage(&self, data: &mut [f64], forward: bool) {
         let [nx, ny, _] = self.problem.shape;
-        let dense = matches!(self.x, LineSolve::Dense(_)) || matches!(self.y, LineSolve::Dense(_));
+        let dense_y = matches!(self.y, LineSolve::Dense(_));
         data.par_chunks_mut(nx * ny).for_each_init(
             || PlaneScratch {
                 x: self.x.scratch(),
                 y: self.y.scratch(),
                 columns: vec![0.0; BLOCK * ny],
-                product: vec![0.0; if dense { nx * ny } else { 0 }],
+                product: vec![0.0; if dense_y { nx * ny } else { 0 }],
             },
             |s, plane| {
                 if forward {
@@ -171,27 +213,18 @@ impl SpectralSolver {
         );
     }
 
-    /// The x transform of every row of a plane (an nx × ny column-major matrix `P`:
-    /// dense, `P ← M P`).
+    /// The fast x transform of every row of a plane (a dense one runs on the whole
+    /// array in [`Self::transform_xy`]).
     fn transform_x(&self, plane: &mut [f64], s: &mut PlaneScratch, forward: bool) {
-        let [nx, ny, _] = self.problem.shape;
-        match &self.x {
-            LineSolve::Fast(t) => {
-                let sx = s.x.as_mut().expect("fast transform scratch");
-                for row in plane.chunks_mut(nx) {
-                    if forward {
-                        t.forward(row, sx)
-                    } else {
-                        t.backward(row, sx)
-                    }
+        let nx = self.problem.shape[0];
+        if let LineSolve::Fast(t) = &self.x {
+            let sx = s.x.as_mut().expect("fast transform scratch");
+            for row in plane.chunks_mut(nx) {
+                if forward {
+                    t.forward(row, sx)
+                } else {
+                    t.backward(row, sx)
                 }
-            }
-            LineSolve::Dense(t) => {
-                let m = if forward { &t.forward } else { &t.backward };
-                let p = MatRef::from_column_major_slice(plane, nx, ny);
-                let out = MatMut::from_column_major_slice_mut(&mut s.product, nx, ny);
-                matmul(out, Accum::Replace, m, p, 1.0, Par::Seq);
-                plane.copy_from_slice(&s.product);
             }
         }
     }
@@ -438,7 +471,7 @@ fn thomas_strided(
 
 impl PoissonSolver for SpectralSolver {
     fn problem(&self) -> &Problem {
-        &self.problem
+        &self.given
     }
     fn operator(&self) -> Operator {
         self.op
@@ -451,9 +484,9 @@ impl PoissonSolver for SpectralSolver {
                 got: rhs.len(),
             });
         }
-        self.plane_stage(rhs, true);
+        self.transform_xy(rhs, true);
         let removed = self.column_stage(rhs);
-        self.plane_stage(rhs, false);
+        self.transform_xy(rhs, false);
         Ok(SolveInfo {
             zero_mean_gauge: removed.is_some(),
             rhs_mean: removed.unwrap_or(0.0),
