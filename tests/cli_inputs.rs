@@ -74,6 +74,10 @@ fn cases() -> Vec<Case> {
         ("--steady-tolerance", &[]),
         ("--shear", &["0", "-1"]),
         ("--spin", &["0", "-1"]),
+        ("--cfl", &[]),
+        ("--growth", &[]),
+        // 0 turns grid sequencing off.
+        ("--coarse-d-over-dx", &["0"]),
     ];
     vec![
         case(&["taylor-green", "--n", "8"], &[("--n", &[])]),

@@ -108,6 +108,9 @@ pub struct IsolatedArgs {
     /// Longest simulated time (D/U) before the run is declared unsteady.
     #[arg(long)]
     max_time: Option<f64>,
+    /// CFL number of the adaptive time step (default 0.5).
+    #[arg(long)]
+    cfl: Option<f64>,
     /// Steady when C_d and the lift change by less than this fraction of C_d per D/U.
     #[arg(long, default_value_t = 1e-4)]
     steady_tolerance: f64,
@@ -131,8 +134,8 @@ pub struct IsolatedArgs {
     #[arg(long, requires = "shear")]
     free_rotation: bool,
     /// Cells: `stretched` (a uniform core of D/h cells around the body, geometric growth
-    /// out to the faces; the default) or `uniform` (D/h everywhere; the default with --pr,
-    /// which needs it).
+    /// out to the faces; the default for a plain stream) or `uniform` (D/h everywhere; the
+    /// default with --pr, which needs it, and with --shear or --spin).
     #[arg(long, value_enum)]
     grid: Option<GridArg>,
     /// With --grid stretched: the uniform core, UP,DOWN,HALF diameters upstream of,
@@ -153,8 +156,9 @@ pub struct IsolatedArgs {
     json: bool,
 }
 
+/// The isolated-body grid.
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum GridArg {
+pub(crate) enum GridArg {
     Uniform,
     Stretched,
 }
@@ -168,10 +172,13 @@ enum LateralArg {
 impl IsolatedArgs {
     fn setup(&self, body: ibm::isolated::BodyKind) -> Result<ibm::isolated::IsolatedSetup, String> {
         use ibm::isolated::{BodyKind, IsolatedSetup, Lateral};
-        let grid = self.grid.unwrap_or(if self.pr.is_some() {
-            GridArg::Uniform
-        } else {
+        // Heat needs the uniform grid; the lift and torque set-ups keep the one their
+        // README numbers were measured on.
+        let plain = self.pr.is_none() && self.shear.is_none() && self.spin.is_none();
+        let grid = self.grid.unwrap_or(if plain {
             GridArg::Stretched
+        } else {
+            GridArg::Uniform
         });
         let mut s = match grid {
             GridArg::Stretched => IsolatedSetup::stretched(body, self.re, self.d_over_dx),
@@ -197,6 +204,9 @@ impl IsolatedArgs {
             s.min_time = s.min_time.min(0.5 * t);
         }
         s.steady_tolerance = self.steady_tolerance;
+        if let Some(cfl) = self.cfl {
+            s.cfl = cfl;
+        }
         s.lateral = match self.lateral {
             LateralArg::FreeSlip => Lateral::FreeSlip,
             LateralArg::Periodic => Lateral::Periodic,

@@ -1,7 +1,7 @@
 //! Calibration campaigns: `calibrate drag-curve`, `calibrate nusselt`, `calibrate arrays`,
 //! `calibrate suspension`, `calibrate pfp`, `calibrate lift`, `calibrate torque`.
 
-use super::bodies::{binary_mixture, MixtureArgs};
+use super::bodies::{binary_mixture, GridArg, MixtureArgs};
 use super::{emit, CliResult};
 use clap::{Subcommand, ValueEnum};
 
@@ -16,12 +16,17 @@ pub enum CalibrateCommand {
         /// Cells per diameter (default 16; --quick: 10).
         #[arg(long)]
         d_over_dx: Option<f64>,
-        /// Coarse grid, compact 12 x 8 x 8 D domain, three Re: minutes on two cores.
+        /// Coarse grid (D/h 10), three Re: minutes on two cores.
         #[arg(long)]
         quick: bool,
-        /// Domain LX,LY,LZ in diameters (default 15,10,10; --quick 12,8,8).
+        /// Domain LX,LY,LZ in diameters (default 30,20,20 stretched; uniform 15,10,10,
+        /// --quick 12,8,8).
         #[arg(long, value_delimiter = ',')]
         domain: Option<Vec<f64>>,
+        /// Cells: `stretched` (the default: the `sphere` command's stretched grid, a uniform
+        /// core around the sphere) or `uniform` (D/h everywhere, the pre-stretching campaign).
+        #[arg(long, value_enum, default_value_t = GridArg::Stretched)]
+        grid: GridArg,
         /// Per point, the coarsest D/h (8 ... 32) whose estimated C_d error is below E,
         /// from pilot runs at D/h 6 and 8 and the order measured for arrays (replaces --d-over-dx).
         #[arg(long)]
@@ -628,6 +633,7 @@ pub fn run(command: CalibrateCommand) -> CliResult {
             d_over_dx,
             quick,
             domain,
+            grid,
             target_error,
             out,
             json,
@@ -637,6 +643,9 @@ pub fn run(command: CalibrateCommand) -> CliResult {
             } else {
                 drag_curve::DragCurveParams::full(out)
             };
+            if grid == GridArg::Stretched {
+                params = params.stretched();
+            }
             if let Some(re) = re {
                 params.re = re;
             }

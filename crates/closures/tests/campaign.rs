@@ -15,6 +15,7 @@ fn miniature(out: std::path::PathBuf, re: Vec<f64>) -> drag_curve::DragCurvePara
         max_time: 30.0,
         target_error: None,
         prandtl: None,
+        stretching: None,
         out,
     }
 }

@@ -79,7 +79,7 @@ pub enum Lateral {
 /// A stretched grid around an isolated body: a uniform core of cells of size D/d_over_dx
 /// around the body and geometrically growing cells out to the domain's faces. Lengths in
 /// diameters from the body centre.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Stretching {
     /// Uniform core: [upstream, downstream, lateral half-width] (D from the centre).
     pub core: [f64; 3],
@@ -185,7 +185,7 @@ impl IsolatedSetup {
         }
     }
 
-    /// The stretched default ([`Stretching::default`]): the sphere in a 30 × 20 × 20 D box
+    /// The stretched default ([`Stretching::default`], CFL 0.8): the sphere in a 30 × 20 × 20 D box
     /// with 10 D upstream, where the domain changes C_d at Re 100 by 0.17 % against a
     /// 60 × 40 × 40 D box (15 × 10 × 10 D: 1.0 %; README), at a quarter of the uniform
     /// 15 × 10 × 10 D grid's cells; the cylinder in the uniform default's 120 × 80 D.
@@ -196,6 +196,9 @@ impl IsolatedSetup {
             setup.upstream = 10.0;
         }
         setup.stretching = Some(Stretching::default());
+        // The steady C_d's dependence on Δt is small (the IBM's O(Δt) slip): at Re 100,
+        // D/h 8, CFL 0.5 → 0.8 moves it by +0.05 % and saves 37 % of the steps.
+        setup.cfl = 0.8;
         setup
     }
 
@@ -312,12 +315,15 @@ impl IsolatedSetup {
             }
         }
         if let Some(coarse) = self.coarse_d_over_dx {
-            crate::resolution::check_d_over_dx(coarse)?;
-            if !(coarse < self.d_over_dx) {
+            let lowest = crate::resolution::D_OVER_DX_RANGE.0;
+            if !(coarse >= lowest && coarse < self.d_over_dx) {
                 return Err(invalid(
                     "coarse_d_over_dx",
                     coarse,
-                    format!("fewer cells per diameter than the run's {}", self.d_over_dx),
+                    format!(
+                        "{lowest} <= D/h < the run's {} cells per diameter",
+                        self.d_over_dx
+                    ),
                 ));
             }
             if self.prandtl.is_some() {
@@ -555,16 +561,12 @@ impl IsolatedBody {
         setup.validate()?;
         let two_d = setup.body == BodyKind::Cylinder;
         let h = 1.0 / setup.d_over_dx;
-        let grid = isolated_grid(&setup)?;
+        let (grid, nominal_x) = isolated_grid(&setup)?;
         let lengths = grid.lengths();
         // On the lateral mid-planes (the grid is mirror-symmetric about them, so a steady
         // wake carries no spurious lift); off the x grid lines by a fraction of a cell.
         let centre = [
-            match setup.stretching {
-                None => setup.upstream,
-                // The core's first face plus its upstream cells.
-                Some(st) => grid.uniform_extent(0)[0] + (st.core[0] / h).round() * h,
-            } + setup.subcell_offset * h,
+            nominal_x + setup.subcell_offset * h,
             0.5 * lengths[1],
             0.5 * if two_d { h } else { lengths[2] },
         ];
@@ -920,24 +922,29 @@ impl IsolatedBody {
     }
 }
 
-/// The grid of an isolated-body run: uniform, or a uniform core around the body with
-/// geometric stretching out to the faces, mirror-symmetric about the lateral mid-planes.
-fn isolated_grid(setup: &IsolatedSetup) -> Result<Grid> {
+/// The grid of an isolated-body run — uniform, or a uniform core around the body with
+/// geometric stretching out to the faces, mirror-symmetric about the lateral mid-planes —
+/// and the body centre's nominal x (on a face, before the sub-cell offset).
+fn isolated_grid(setup: &IsolatedSetup) -> Result<(Grid, f64)> {
     let two_d = setup.body == BodyKind::Cylinder;
     let h = 1.0 / setup.d_over_dx;
     let cells = |l: f64| (l / h).round().max(1.0) as usize;
-    let grid = match setup.stretching {
+    let (grid, nominal_x) = match setup.stretching {
         None => {
             let n = [
                 cells(setup.domain[0]),
                 cells(setup.domain[1]),
                 if two_d { 1 } else { cells(setup.domain[2]) },
             ];
-            Grid::new(n, h)?
+            (Grid::new(n, h)?, setup.upstream)
         }
         Some(st) => {
             use crate::grid::AxisSpacing;
-            let [up, down, half] = st.core.map(cells);
+            // At least the radius, the widest kernel's reach (2 cells), the sub-cell offset
+            // and a cell of margin on every side of the centre (coarse grids: D/h 4 needs
+            // 1.25 D).
+            let least = (0.5 / h).ceil() as usize + 4;
+            let [up, down, half] = st.core.map(|c| cells(c).max(least));
             let (up_len, down_len) = (up as f64 * h, down as f64 * h);
             let x = AxisSpacing::stretched(
                 h,
@@ -955,10 +962,13 @@ fn isolated_grid(setup: &IsolatedSetup) -> Result<Grid> {
             } else {
                 lateral(setup.domain[2])?
             };
-            Grid::stretched(h, [x, lateral(setup.domain[1])?, z])?
+            let grid = Grid::stretched(h, [x, lateral(setup.domain[1])?, z])?;
+            // The core's first face plus its upstream cells.
+            let nominal_x = grid.uniform_extent(0)[0] + up_len;
+            (grid, nominal_x)
         }
     };
-    grid.with_ghost_layers(2)
+    Ok((grid.with_ghost_layers(2)?, nominal_x))
 }
 
 /// Means over the second half of an unsteady record: (C_d, its 95 % half-width, mean

@@ -23,7 +23,7 @@ use super::Progress;
 use crate::correlations::drag_model;
 use crate::error::{Error, Result};
 use crate::report::{law_curve, log_log_plot, significant, write_json, Series, Table};
-use ibm::isolated::{BodyKind, IsolatedBody, IsolatedReport, IsolatedSetup};
+use ibm::isolated::{BodyKind, IsolatedBody, IsolatedReport, IsolatedSetup, Stretching};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -60,6 +60,9 @@ pub struct DragCurveParams {
     pub target_error: Option<f64>,
     /// Prandtl number: the points also compute Nu (`calibrate nusselt`).
     pub prandtl: Option<f64>,
+    /// The stretched grid of [`IsolatedSetup::stretched`] (with its CFL 0.8) and this
+    /// core; None: uniform cells.
+    pub stretching: Option<Stretching>,
     pub out: PathBuf,
 }
 
@@ -111,7 +114,21 @@ impl DragCurveParams {
             max_time: s.max_time,
             target_error: None,
             prandtl: None,
+            stretching: None,
             out,
+        }
+    }
+
+    /// The same campaign on the stretched grid ([`IsolatedSetup::stretched`]: a uniform
+    /// core around the sphere, 30 × 20 × 20 D with 10 D upstream, where the domain's own
+    /// effect on C_d is 0.17 % at Re 100; README). Not with heat.
+    pub fn stretched(self) -> Self {
+        let s = IsolatedSetup::stretched(BodyKind::Sphere, 100.0, self.d_over_dx);
+        DragCurveParams {
+            domain: s.domain,
+            upstream: s.upstream,
+            stretching: s.stretching,
+            ..self
         }
     }
 
@@ -128,6 +145,7 @@ impl DragCurveParams {
             max_time: 60.0,
             target_error: None,
             prandtl: None,
+            stretching: None,
             out,
         }
     }
@@ -144,11 +162,18 @@ impl DragCurveParams {
             max_time: self.max_time,
             warm_start: warm_start.filter(|_| self.target_error.is_none()),
             prandtl: self.prandtl,
+            stretching: self.stretching,
         }
     }
 
     fn setup(&self, re: f64, d_over_dx: f64) -> IsolatedSetup {
-        let mut s = IsolatedSetup::new(BodyKind::Sphere, re, d_over_dx);
+        let mut s = match self.stretching {
+            Some(stretching) => IsolatedSetup {
+                stretching: Some(stretching),
+                ..IsolatedSetup::stretched(BodyKind::Sphere, re, d_over_dx)
+            },
+            None => IsolatedSetup::new(BodyKind::Sphere, re, d_over_dx),
+        };
         s.domain = self.domain;
         s.upstream = self.upstream;
         s.max_time = self.max_time;
@@ -215,6 +240,10 @@ pub struct PointSettings {
     /// heat existed read as None).
     #[serde(default)]
     pub prandtl: Option<f64>,
+    /// The stretched grid's core and growth (None: uniform; points written before
+    /// stretched grids existed read as None).
+    #[serde(default)]
+    pub stretching: Option<Stretching>,
 }
 
 impl DragCurvePoint {
@@ -303,8 +332,12 @@ fn field_path(out: &Path, params: &DragCurveParams, re: f64) -> PathBuf {
     let heat = params
         .prandtl
         .map_or(String::new(), |pr| format!("_pr_{pr}"));
+    let grid = params.stretching.map_or(String::new(), |s| {
+        let [up, down, half] = s.core;
+        format!("_stretched_{up}_{down}_{half}_{}", s.growth)
+    });
     out.join("fields").join(format!(
-        "re_{re}_dh_{}_domain_{lx}x{ly}x{lz}_up_{}_t_{}{heat}.ckpt",
+        "re_{re}_dh_{}_domain_{lx}x{ly}x{lz}_up_{}_t_{}{heat}{grid}.ckpt",
         params.d_over_dx, params.upstream, params.max_time
     ))
 }
