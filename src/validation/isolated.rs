@@ -271,8 +271,10 @@ fn run_stretched(
     d_over_dx: f64,
     domain: Option<([f64; 3], f64)>,
     coarse: Option<f64>,
+    cfl: Option<f64>,
 ) -> Result<IsolatedReport> {
     let mut setup = IsolatedSetup::stretched(body, re, d_over_dx);
+    setup.cfl = cfl.unwrap_or(setup.cfl);
     if let Some((domain, upstream)) = domain {
         setup.domain = domain;
         setup.upstream = upstream;
@@ -285,7 +287,9 @@ fn sphere_stretched() -> Result<Vec<Row>> {
     let tolerance = table("stretched.tolerance_grid")?;
     let (domain, upstream) = ([12.0, 6.0, 6.0], 4.0);
     let uniform = run(BodyKind::Sphere, 100.0, 6.0, domain, upstream)?;
-    let stretched = run_stretched(BodyKind::Sphere, 100.0, 6.0, Some((domain, upstream)), None)?;
+    // At the uniform set-up's CFL, so that only the cells differ.
+    let cfl = Some(IsolatedSetup::new(BodyKind::Sphere, 100.0, 6.0).cfl);
+    let stretched = run_stretched(BodyKind::Sphere, 100.0, 6.0, Some((domain, upstream)), None, cfl)?;
     Ok(vec![
         row(
             format!(
@@ -314,7 +318,7 @@ fn stretched_targets() -> Result<Vec<Row>> {
     let boxes = [([15.0, 10.0, 10.0], 5.0), ([30.0, 20.0, 20.0], 10.0), ([60.0, 40.0, 40.0], 20.0)];
     let runs = boxes
         .iter()
-        .map(|&b| run_stretched(BodyKind::Sphere, 100.0, 8.0, Some(b), None))
+        .map(|&b| run_stretched(BodyKind::Sphere, 100.0, 8.0, Some(b), None, None))
         .collect::<Result<Vec<_>>>()?;
     let largest = runs[2].cd;
     for (i, r) in runs.iter().enumerate().take(2) {
@@ -333,7 +337,7 @@ fn stretched_targets() -> Result<Vec<Row>> {
     }
     let cd100 =
         fornberg_cd(100.0).ok_or_else(|| super::Error::Reference("Fornberg Re 100".into()))?;
-    let fine = run_stretched(BodyKind::Sphere, 100.0, 16.0, None, Some(8.0))?;
+    let fine = run_stretched(BodyKind::Sphere, 100.0, 16.0, None, Some(8.0), None)?;
     rows.push(row(
         format!(
             "C_d, Re 100, D/h 16 stretched, sequenced from D/h 8 ({:.0} s in all)",
@@ -347,7 +351,8 @@ fn stretched_targets() -> Result<Vec<Row>> {
     // The cylinder: stretched against uniform in the default 120 × 80 D box, then D/h 20.
     let (re, cd, _) = dennis_chang(1)?;
     let uniform = run(BodyKind::Cylinder, re, 8.0, [120.0, 80.0, 0.0], 40.0)?;
-    let stretched = run_stretched(BodyKind::Cylinder, re, 8.0, None, None)?;
+    let cfl = Some(IsolatedSetup::new(BodyKind::Cylinder, re, 8.0).cfl);
+    let stretched = run_stretched(BodyKind::Cylinder, re, 8.0, None, None, cfl)?;
     rows.push(row(
         format!("C_d, Re 40, D/h 8 stretched (uniform 120 × 80 D: {:.5})", uniform.cd),
         stretched.cd,
@@ -355,7 +360,7 @@ fn stretched_targets() -> Result<Vec<Row>> {
         "the uniform 120 × 80 D grid at the same D/h",
         &stretched,
     ));
-    let fine = run_stretched(BodyKind::Cylinder, re, 20.0, None, None)?;
+    let fine = run_stretched(BodyKind::Cylinder, re, 20.0, None, None, None)?;
     rows.push(row(
         format!("C_d, Re 40, D/h 20 stretched ({:.0} s)", fine.wall_s),
         fine.cd,
