@@ -108,7 +108,7 @@ pub struct IsolatedArgs {
     /// Longest simulated time (D/U) before the run is declared unsteady.
     #[arg(long)]
     max_time: Option<f64>,
-    /// CFL number of the adaptive time step (default 0.5).
+    /// CFL number of the adaptive time step (default 0.8 stretched, 0.5 uniform).
     #[arg(long)]
     cfl: Option<f64>,
     /// Steady when C_d and the lift change by less than this fraction of C_d per D/U.
@@ -135,7 +135,7 @@ pub struct IsolatedArgs {
     free_rotation: bool,
     /// Cells: `stretched` (a uniform core of D/h cells around the body, geometric growth
     /// out to the faces; the default for a plain stream) or `uniform` (D/h everywhere; the
-    /// default with --pr, which needs it, and with --shear or --spin).
+    /// default with --pr, which needs it, with --lateral periodic, --shear or --spin).
     #[arg(long, value_enum)]
     grid: Option<GridArg>,
     /// With --grid stretched: the uniform core, UP,DOWN,HALF diameters upstream of,
@@ -174,7 +174,10 @@ impl IsolatedArgs {
         use ibm::isolated::{BodyKind, IsolatedSetup, Lateral};
         // Heat needs the uniform grid; the lift and torque set-ups keep the one their
         // README numbers were measured on.
-        let plain = self.pr.is_none() && self.shear.is_none() && self.spin.is_none();
+        let plain = self.pr.is_none()
+            && self.shear.is_none()
+            && self.spin.is_none()
+            && matches!(self.lateral, LateralArg::FreeSlip);
         let grid = self.grid.unwrap_or(if plain {
             GridArg::Stretched
         } else {

@@ -554,7 +554,9 @@ fn drag_curve_quick() -> Result<Vec<Row>> {
     let out =
         std::env::temp_dir().join(format!("ibmdem-validate-drag-curve-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let result = drag_curve::run(&DragCurveParams::quick(out.clone()), |_| {});
+    // The main job's grid: stretched (the CLI default).
+    let params = DragCurveParams::quick(out.clone()).stretched();
+    let result = drag_curve::run(&params, |_| {});
     let _ = std::fs::remove_dir_all(&out);
     let source = text(File::IsolatedBodies, "sphere.quick_campaign_source")?;
     // The main job's figures, reproduced; their accuracy is what the sphere cases check.
@@ -574,7 +576,10 @@ fn drag_curve_quick() -> Result<Vec<Row>> {
                 Criterion::recorded(Some(reference)),
                 format!("{name}; {source}"),
             )
-            .resolution(format!("D/h {}, 12 × 8 × 8 D", p.d_over_dx))
+            .resolution(format!(
+                "D/h {}, {} × {} × {} D stretched",
+                p.d_over_dx, p.domain[0], p.domain[1], p.domain[2]
+            ))
             .cells(p.cells)
             .wall_s(p.wall_s)
         })

@@ -377,6 +377,14 @@ impl Fluid {
         }
         if let Some(mf) = &params.mean_flow {
             mf.validate(bcs.is_periodic(mf.axis))?;
+            if !grid.is_uniform() {
+                // The controller holds the plain mean of the face values.
+                return Err(invalid(
+                    "mean_flow",
+                    "with a stretched grid",
+                    "a uniform grid (the bulk controller averages faces of one size)",
+                ));
+            }
         }
         let lines = Axis::ALL.map(|a| bcs.pressure_line(a));
         let problem = Problem::on_grid(&grid, lines)?;
@@ -987,17 +995,13 @@ impl Fluid {
             let (now, star) = (&self.velocity[c], &mut self.work.velocity_star[c]);
             let (boundary, inner, sign) = outflow_indices(&self.grid, axis, side);
             let points = face_indices(&self.grid, axis);
-            let mean_out: f64 = points
-                .clone()
-                .map(|idx| {
-                    sign * now.at(
-                        at(idx, c, boundary)[0],
-                        at(idx, c, boundary)[1],
-                        at(idx, c, boundary)[2],
-                    )
-                })
-                .sum::<f64>()
-                / points.clone().count() as f64;
+            // The face's area-weighted mean outflow speed.
+            let (flux, face_area) = points.clone().fold((0.0, 0.0), |(q, s), idx| {
+                let b = at(idx, c, boundary);
+                let area = self.grid.face_area(c, b);
+                (q + sign * now.at(b[0], b[1], b[2]) * area, s + area)
+            });
+            let mean_out = flux / face_area;
             let speed = mean_out.max(0.0);
             // The boundary face and its inner neighbour bound the last cell.
             let spacing = self.grid.cell_width(c, boundary.max(inner));

@@ -313,6 +313,13 @@ impl IsolatedSetup {
                     "a uniform grid when the flow carries heat (--grid uniform)",
                 ));
             }
+            if self.lateral == Lateral::Periodic {
+                return Err(invalid(
+                    "stretching",
+                    "with periodic lateral faces",
+                    "free-slip sides (only bounded axes are stretched; --grid uniform for periodic)",
+                ));
+            }
         }
         if let Some(coarse) = self.coarse_d_over_dx {
             let lowest = crate::resolution::D_OVER_DX_RANGE.0;
@@ -745,7 +752,7 @@ impl IsolatedBody {
         // After sequencing the flow is developed: the steady test may start once the
         // interpolation transient (the boundary layer thinning to this grid) has had 2 D/U.
         let min_time = if coarse.is_some() {
-            2.0
+            self.setup.min_time.clamp(1.0, 2.0)
         } else {
             self.setup.min_time.max(1.0)
         };

@@ -135,7 +135,8 @@ impl DragCurveParams {
     /// `--quick`: Re 20, 100, 200 at D/h = 10 in a 12 × 8 × 8 D domain (blockage 1.2 %):
     /// about 4.5 minutes on two cores. Measured: +5.0 % against Clift–Grace–Weber at
     /// Re 20, +3.3 % against Fornberg at Re 100, +1.6 % at Re 200 (D/h = 8 takes 1.8
-    /// minutes and gives +6.3 %, +4.1 %, +2.3 %).
+    /// minutes and gives +6.3 %, +4.1 %, +2.3 %). The CLI's `--quick` is this
+    /// `.stretched()`: 30 × 20 × 20 D, 62 s, +2.3 %, +1.4 %, −0.01 % (session 13).
     pub fn quick(out: PathBuf) -> Self {
         DragCurveParams {
             re: vec![20.0, 100.0, 200.0],
