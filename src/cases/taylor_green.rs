@@ -112,7 +112,8 @@ pub fn stretched_vortex_2d(n: usize, time_step: TimeStepControl) -> ibm::Result<
     let h = PI / n as f64;
     // As many stretched cells as growth 1.1 needs at n = 16, scaled with n: every grid
     // of the family samples the same mapping.
-    let coarse = AxisSpacing::stretched(PI / 16.0, 8, 0.25 * PI, 0.25 * PI, STRETCHED_GROWTH_AT_16)?;
+    let coarse =
+        AxisSpacing::stretched(PI / 16.0, 8, 0.25 * PI, 0.25 * PI, STRETCHED_GROWTH_AT_16)?;
     let side = (coarse.cells() - 8) / 2 * n / 16;
     let axis = || AxisSpacing::with_stretched_cells(h, n / 2, [side; 2], [0.25 * PI; 2]);
     let grid = Grid::stretched(h, [axis(), axis(), AxisSpacing::uniform(1, h)])?;

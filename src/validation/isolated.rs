@@ -289,7 +289,14 @@ fn sphere_stretched() -> Result<Vec<Row>> {
     let uniform = run(BodyKind::Sphere, 100.0, 6.0, domain, upstream)?;
     // At the uniform set-up's CFL, so that only the cells differ.
     let cfl = Some(IsolatedSetup::new(BodyKind::Sphere, 100.0, 6.0).cfl);
-    let stretched = run_stretched(BodyKind::Sphere, 100.0, 6.0, Some((domain, upstream)), None, cfl)?;
+    let stretched = run_stretched(
+        BodyKind::Sphere,
+        100.0,
+        6.0,
+        Some((domain, upstream)),
+        None,
+        cfl,
+    )?;
     Ok(vec![
         row(
             format!(
@@ -315,7 +322,11 @@ fn stretched_targets() -> Result<Vec<Row>> {
     let domain_tolerance = table("stretched.tolerance_domain")?;
     let mut rows = Vec::new();
     // The sphere's domain at D/h 8: 15 × 10 × 10, 30 × 20 × 20 (the default), 60 × 40 × 40 D.
-    let boxes = [([15.0, 10.0, 10.0], 5.0), ([30.0, 20.0, 20.0], 10.0), ([60.0, 40.0, 40.0], 20.0)];
+    let boxes = [
+        ([15.0, 10.0, 10.0], 5.0),
+        ([30.0, 20.0, 20.0], 10.0),
+        ([60.0, 40.0, 40.0], 20.0),
+    ];
     let runs = boxes
         .iter()
         .map(|&b| run_stretched(BodyKind::Sphere, 100.0, 8.0, Some(b), None, None))
@@ -354,7 +365,10 @@ fn stretched_targets() -> Result<Vec<Row>> {
     let cfl = Some(IsolatedSetup::new(BodyKind::Cylinder, re, 8.0).cfl);
     let stretched = run_stretched(BodyKind::Cylinder, re, 8.0, None, None, cfl)?;
     rows.push(row(
-        format!("C_d, Re 40, D/h 8 stretched (uniform 120 × 80 D: {:.5})", uniform.cd),
+        format!(
+            "C_d, Re 40, D/h 8 stretched (uniform 120 × 80 D: {:.5})",
+            uniform.cd
+        ),
         stretched.cd,
         Criterion::relative(uniform.cd, table("stretched.tolerance_cylinder")?),
         "the uniform 120 × 80 D grid at the same D/h",

@@ -1391,7 +1391,10 @@ fn add_boundary_increment(
             let mut idx = [0isize; 3];
             idx[b] = p as isize;
             idx[d] = q as isize;
-            for (coef, (boundary, unknown)) in coefs.into_iter().zip([(-1isize, 0usize), (n - 1, shape[c] - 1)]) {
+            for (coef, (boundary, unknown)) in coefs
+                .into_iter()
+                .zip([(-1isize, 0usize), (n - 1, shape[c] - 1)])
+            {
                 let bi = at(idx, c, boundary);
                 let delta = star.at(bi[0], bi[1], bi[2]) - now.at(bi[0], bi[1], bi[2]);
                 if delta != 0.0 {

@@ -80,7 +80,11 @@ impl AxisSpacing {
                 Some(*x)
             }))
             .collect();
-        AxisSpacing { widths, core, faces }
+        AxisSpacing {
+            widths,
+            core,
+            faces,
+        }
     }
 
     /// `core_cells` cells of size `h` (m), then geometric stretching covering at least
@@ -89,7 +93,13 @@ impl AxisSpacing {
     /// first-order error of the plain interpolations below a tenth of the second-order one,
     /// as CaNS and Costa 2018 recommend). The ratio on each side is lowered so that the
     /// stretched cells end exactly at `low`/`high` where that is possible.
-    pub fn stretched(h: f64, core_cells: usize, low: f64, high: f64, max_growth: f64) -> Result<Self> {
+    pub fn stretched(
+        h: f64,
+        core_cells: usize,
+        low: f64,
+        high: f64,
+        max_growth: f64,
+    ) -> Result<Self> {
         if !(h.is_finite() && h > 0.0) {
             return Err(invalid("h", h, "a finite cell size > 0 m"));
         }
@@ -97,7 +107,11 @@ impl AxisSpacing {
             return Err(invalid("core_cells", core_cells, "at least 1 cell"));
         }
         if !(max_growth > 1.0 && max_growth <= 1.5) {
-            return Err(invalid("growth", max_growth, "a cell-to-cell ratio in (1, 1.5]"));
+            return Err(invalid(
+                "growth",
+                max_growth,
+                "a cell-to-cell ratio in (1, 1.5]",
+            ));
         }
         for (name, extent) in [("low_extent", low), ("high_extent", high)] {
             if !(extent.is_finite() && extent >= 0.0) {

@@ -63,7 +63,13 @@ impl<'a> RowMetric<&'a [f64]> {
 impl RowMetric<f64> {
     /// [`RowMetric::new`] when x is uniform (`inv_h` = 1/h): constants along the row, so
     /// that the hottest kernel, the predictor, runs as fast as before stretching existed.
-    fn uniform_x(metrics: &[AxisMetric; 3], inv_h: f64, normal: [bool; 3], j: usize, k: usize) -> Self {
+    fn uniform_x(
+        metrics: &[AxisMetric; 3],
+        inv_h: f64,
+        normal: [bool; 3],
+        j: usize,
+        k: usize,
+    ) -> Self {
         RowMetric {
             x: [inv_h; 3],
             y: metrics[1].at(normal[1], j),
@@ -249,7 +255,12 @@ impl RowUpdate<'_> {
     #[inline(always)]
     fn apply(&self, inv_gap: impl RowCoefficient, out: &mut [f64], hold: &mut [f64]) {
         let n = out.len();
-        let (uc, hnew, pc, pn) = (&self.now[..n], &self.rhs[..n], &self.p_here[..n], &self.p_next[..n]);
+        let (uc, hnew, pc, pn) = (
+            &self.now[..n],
+            &self.rhs[..n],
+            &self.p_here[..n],
+            &self.p_next[..n],
+        );
         let w = self.weights;
         let hold = &mut hold[..n];
         for i in 0..n {
@@ -426,7 +437,9 @@ pub fn divergence(vel: &[Field; 3], metrics: &[AxisMetric; 3], scale: f64, out: 
                 let (w0, wb) = (row(wd, base, 0, nx), row(wd, base, -(sz as isize), nx));
                 let out = &mut plane[j * nx..(j + 1) * nx];
                 for i in 0..nx {
-                    out[i] = scale * fx[i] * (u0[i] - uw[i]) + fy * (v0[i] - vs[i]) + fz * (w0[i] - wb[i]);
+                    out[i] = scale * fx[i] * (u0[i] - uw[i])
+                        + fy * (v0[i] - vs[i])
+                        + fz * (w0[i] - wb[i]);
                 }
             }
         });

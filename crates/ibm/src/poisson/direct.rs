@@ -95,7 +95,11 @@ fn assemble(
                         if coefficient != 0.0 && n > 1 {
                             let mut nb = idx;
                             nb[a] = to;
-                            add(row, index(nb[0], nb[1], nb[2]), volume * op.scale * coefficient);
+                            add(
+                                row,
+                                index(nb[0], nb[1], nb[2]),
+                                volume * op.scale * coefficient,
+                            );
                         }
                     };
                     neighbour((m + n - 1) % n.max(1), line.lower[m]);

@@ -166,8 +166,14 @@ mod tests {
             }
             let lo = op.diag[0] * h * h;
             let hi = op.diag[n - 1] * h * h;
-            assert!((lo - bc.end_diagonal(bc.lo).unwrap()).abs() < 1e-12, "{bc:?} {lo}");
-            assert!((hi - bc.end_diagonal(bc.hi).unwrap()).abs() < 1e-12, "{bc:?} {hi}");
+            assert!(
+                (lo - bc.end_diagonal(bc.lo).unwrap()).abs() < 1e-12,
+                "{bc:?} {lo}"
+            );
+            assert!(
+                (hi - bc.end_diagonal(bc.hi).unwrap()).abs() < 1e-12,
+                "{bc:?} {hi}"
+            );
         }
     }
 
@@ -190,7 +196,10 @@ mod tests {
                         identity += t.backward[(i, k)] * t.forward[(k, j)];
                     }
                     let expected = if i == j { 1.0 } else { 0.0 };
-                    assert!((rebuilt - l[(i, j)]).abs() < 1e-11 * scale, "{bc:?} ({i},{j})");
+                    assert!(
+                        (rebuilt - l[(i, j)]).abs() < 1e-11 * scale,
+                        "{bc:?} ({i},{j})"
+                    );
                     assert!((identity - expected).abs() < 1e-12, "{bc:?} ({i},{j})");
                 }
             }

@@ -158,8 +158,14 @@ impl Problem {
         for l in &lines {
             l.validate()?;
         }
-        if widths.iter().flatten().any(|w| !(w.is_finite() && *w > 0.0)) {
-            return Err(PoissonError::Shape("cell widths must be finite and > 0".into()));
+        if widths
+            .iter()
+            .flatten()
+            .any(|w| !(w.is_finite() && *w > 0.0))
+        {
+            return Err(PoissonError::Shape(
+                "cell widths must be finite and > 0".into(),
+            ));
         }
         let shape = [0, 1, 2].map(|a| {
             if widths[a].is_empty() {

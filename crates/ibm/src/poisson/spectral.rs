@@ -401,7 +401,11 @@ impl SpectralSolver {
             buf[0] = 0.0;
             thomas_strided(&mut buf[b..], &mut sweep[b..], b, nz - 1, |k| {
                 let k = k + 1;
-                (scale * lower[k], shift + scale * line.diag[k], scale * upper[k])
+                (
+                    scale * lower[k],
+                    shift + scale * line.diag[k],
+                    scale * upper[k],
+                )
             });
             let m = weighted_mean(buf);
             (0..nz).for_each(|k| buf[k * b] = (buf[k * b] - m) * inv);
