@@ -64,6 +64,8 @@ pub fn l2_error(fluid: &Fluid, t: f64) -> f64 {
 #[derive(Clone, Debug, Serialize)]
 pub struct ConvergenceReport {
     pub n: Vec<usize>,
+    /// Cells of each grid.
+    pub cells: Vec<usize>,
     pub error_l2: Vec<f64>,
     /// Observed order between successive n.
     pub order: Vec<f64>,
@@ -78,19 +80,31 @@ pub fn spatial_convergence(ns: &[usize]) -> ibm::Result<ConvergenceReport> {
     if ns.is_empty() {
         return Err(ibm::error::invalid("n", "[]", "one or more grid sizes"));
     }
+    convergence(ns, 4, |n, control| {
+        vortex_2d(n, Diffusion::Explicit, control)
+    })
+}
+
+/// The error at t = 1 of the flows `build(n, Δt control)` for each n (at least `min_n`).
+fn convergence(
+    ns: &[usize],
+    min_n: usize,
+    build: impl Fn(usize, TimeStepControl) -> ibm::Result<Fluid>,
+) -> ibm::Result<ConvergenceReport> {
     for &n in ns {
-        super::check_count("n", n, 4, 2048)?;
+        super::check_count("n", n, min_n, 2048)?;
     }
     let cfl = 0.2;
-    let mut errors = Vec::new();
+    let (mut errors, mut cells) = (Vec::new(), Vec::new());
     for &n in ns {
-        let control = TimeStepControl::adaptive(cfl);
-        let mut fluid = vortex_2d(n, Diffusion::Explicit, control)?;
+        let mut fluid = build(n, TimeStepControl::adaptive(cfl))?;
         fluid.advance_to(FINAL_TIME)?;
         errors.push(l2_error(&fluid, FINAL_TIME));
+        cells.push(fluid.grid().cells());
     }
     Ok(ConvergenceReport {
         n: ns.to_vec(),
+        cells,
         order: observed_orders(ns, &errors),
         error_l2: errors,
         final_time: FINAL_TIME,
@@ -99,23 +113,25 @@ pub fn spatial_convergence(ns: &[usize]) -> ibm::Result<ConvergenceReport> {
     })
 }
 
-/// Growth ratio of the stretched Taylor–Green grid at n = 16; finer grids double the
-/// stretched cells and refine the same mapping.
-pub const STRETCHED_GROWTH_AT_16: f64 = 1.1;
+/// Largest growth ratio of the stretched Taylor–Green grid at n = 16 (the ratio that
+/// lands the cells on the faces is 1.165); finer grids double the stretched cells and
+/// refine the same mapping.
+pub const STRETCHED_GROWTH_AT_16: f64 = 1.2;
 
 /// The 2-D vortex in the quarter box [0, π]², whose four faces are free-slip symmetry
 /// lines of the exact solution (u = 0 and ∂v/∂x = 0 at x = 0, π; likewise in y), on a
-/// grid stretched in x and y: a uniform core over the middle half (n/2 cells of π/n) and
-/// geometric growth out to the faces.
+/// grid stretched in x and y: a uniform core over the middle quarter (n/4 cells of π/n)
+/// and geometric growth over the 3π/8 out to each face, with fewer, larger cells than a
+/// uniform grid would put there (4 instead of 6 a side at n = 16).
 pub fn stretched_vortex_2d(n: usize, time_step: TimeStepControl) -> ibm::Result<Fluid> {
     use ibm::grid::AxisSpacing;
     let h = PI / n as f64;
-    // As many stretched cells as growth 1.1 needs at n = 16, scaled with n: every grid
-    // of the family samples the same mapping.
-    let coarse =
-        AxisSpacing::stretched(PI / 16.0, 8, 0.25 * PI, 0.25 * PI, STRETCHED_GROWTH_AT_16)?;
-    let side = (coarse.cells() - 8) / 2 * n / 16;
-    let axis = || AxisSpacing::with_stretched_cells(h, n / 2, [side; 2], [0.25 * PI; 2]);
+    let (core, extent) = (n / 4, 0.375 * PI);
+    // As many stretched cells as the growth bound needs at n = 16, scaled with n: every
+    // grid of the family samples the same mapping.
+    let coarse = AxisSpacing::stretched(PI / 16.0, 4, extent, extent, STRETCHED_GROWTH_AT_16)?;
+    let side = (coarse.cells() - 4) / 2 * n / 16;
+    let axis = || AxisSpacing::with_stretched_cells(h, core, [side; 2], [extent; 2]);
     let grid = Grid::stretched(h, [axis(), axis(), AxisSpacing::uniform(1, h)])?;
     let params = FluidParams {
         density: 1.0,
@@ -135,24 +151,7 @@ pub fn stretched_vortex_2d(n: usize, time_step: TimeStepControl) -> ibm::Result<
 
 /// [`spatial_convergence`] on the stretched quarter box ([`stretched_vortex_2d`]).
 pub fn stretched_convergence(ns: &[usize]) -> ibm::Result<ConvergenceReport> {
-    for &n in ns {
-        super::check_count("n", n, 16, 2048)?;
-    }
-    let cfl = 0.2;
-    let mut errors = Vec::new();
-    for &n in ns {
-        let mut fluid = stretched_vortex_2d(n, TimeStepControl::adaptive(cfl))?;
-        fluid.advance_to(FINAL_TIME)?;
-        errors.push(l2_error(&fluid, FINAL_TIME));
-    }
-    Ok(ConvergenceReport {
-        n: ns.to_vec(),
-        order: observed_orders(ns, &errors),
-        error_l2: errors,
-        final_time: FINAL_TIME,
-        nu: NU,
-        cfl,
-    })
+    convergence(ns, 16, stretched_vortex_2d)
 }
 
 #[derive(Clone, Debug, Serialize)]

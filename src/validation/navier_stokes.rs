@@ -374,37 +374,31 @@ fn taylor_green_stretched() -> Result<Vec<Row>> {
     // Each grid doubles the previous one's stretched cells (one mapping refined).
     let ns = [32, 64, 128];
     let r = taylor_green::stretched_convergence(&ns)?;
-    let bound = analytic("taylor_green_2d.min_spatial_order")?;
-    let wall = start.elapsed().as_secs_f64();
-    Ok(r.order
-        .iter()
-        .enumerate()
-        .map(|(i, &order)| {
-            Row::new(
-                format!(
-                    "observed order n {} → {} (error {:.2e} → {:.2e})",
-                    ns[i],
-                    ns[i + 1],
-                    r.error_l2[i],
-                    r.error_l2[i + 1]
-                ),
-                order,
-                Criterion::at_least(bound),
-                "exact solution (Taylor & Green 1937); second-order operators on the stretched grid",
-            )
-            .resolution(format!("core π/{}", ns[i + 1]))
-            .wall_s(wall)
-        })
-        .collect())
+    let source = format!(
+        "{}, free-slip quarter box, stretched x and y",
+        text(File::AnalyticFlows, "taylor_green_2d.short")?
+    );
+    spatial_order_rows(&r, &source, |n| format!("core π/{n}"), start)
 }
 
 fn taylor_green_space() -> Result<Vec<Row>> {
     let start = Instant::now();
-    let ns = [16, 32, 64, 128];
-    let r = taylor_green::spatial_convergence(&ns)?;
-    let bound = analytic("taylor_green_2d.min_spatial_order")?;
+    let r = taylor_green::spatial_convergence(&[16, 32, 64, 128])?;
     let source = text(File::AnalyticFlows, "taylor_green_2d.short")?;
+    spatial_order_rows(&r, source, |n| format!("{n}²"), start)
+}
+
+/// One row per grid pair of a Taylor–Green convergence study: the observed order at
+/// least the bound of `analytic_flows.toml`.
+fn spatial_order_rows(
+    r: &taylor_green::ConvergenceReport,
+    source: &str,
+    resolution: impl Fn(usize) -> String,
+    start: Instant,
+) -> Result<Vec<Row>> {
+    let bound = analytic("taylor_green_2d.min_spatial_order")?;
     let wall = start.elapsed().as_secs_f64();
+    let ns = &r.n;
     Ok(r.order
         .iter()
         .enumerate()
@@ -419,8 +413,8 @@ fn taylor_green_space() -> Result<Vec<Row>> {
                 Criterion::at_least(bound),
                 source,
             )
-            .resolution(format!("{}² → {}²", ns[i], ns[i + 1]))
-            .cells(ns[i + 1] * ns[i + 1])
+            .resolution(format!("{} → {}", resolution(ns[i]), resolution(ns[i + 1])))
+            .cells(r.cells[i + 1])
             .wall_s(wall)
         })
         .collect())

@@ -43,7 +43,6 @@ impl Fluid {
             self.mean_flow.step_mean_driving_force
         )
         .map_err(|e| io(path, e))?;
-        write!(w, " spacing={}", spacing_fingerprint(g)).map_err(|e| io(path, e))?;
         for (b, k) in self.free_bodies() {
             for (key, v) in [
                 ("spin", k.angular_velocity),
@@ -78,6 +77,8 @@ impl Fluid {
         {
             write!(w, " contact_time={t:e}").map_err(|e| io(path, e))?;
         }
+        // After the bodies' keys (readers of the header's start find those first).
+        write!(w, " spacing={}", spacing_fingerprint(g)).map_err(|e| io(path, e))?;
         let history = self
             .immersed
             .as_ref()
