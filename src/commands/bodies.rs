@@ -273,8 +273,14 @@ fn run_isolated(
         return super::heat::conduction_sphere(args.d_over_dx, box_size, pr, args.json);
     }
     let mut run = ibm::isolated::IsolatedBody::new(args.setup(body)?)?;
-    let mut next = 5.0;
+    let (mut next, mut last) = (5.0, 0.0);
     let r = run.run(|t, cd| {
+        // Time restarts with the fine stage of a grid-sequenced run.
+        if t < last {
+            eprintln!("fine grid (D/h {}):", args.d_over_dx);
+            next = 5.0;
+        }
+        last = t;
         if t >= next {
             eprintln!("t = {t:.1} D/U, C_d = {cd:.5}");
             next += 5.0;

@@ -140,7 +140,7 @@ pub struct IsolatedSetup {
     /// Grid sequencing: first run the same set-up at this coarser D/h to a steady state
     /// (or `max_time`), then start this grid from its flow, interpolated (None: start
     /// from the oncoming stream). For steady wakes; the fine run still has to meet the
-    /// steady criterion on its own grid.
+    /// steady criterion on its own grid, after `min_time` on it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub coarse_d_over_dx: Option<f64>,
 }
@@ -749,13 +749,11 @@ impl IsolatedBody {
             Some(d) if self.fluid.steps() == 0 => Some(self.start_from_coarse(d, &mut progress)?),
             _ => None,
         };
-        // After sequencing the flow is developed: the steady test may start once the
-        // interpolation transient (the boundary layer thinning to this grid) has had 2 D/U.
-        let min_time = if coarse.is_some() {
-            self.setup.min_time.clamp(1.0, 2.0)
-        } else {
-            self.setup.min_time.max(1.0)
-        };
+        // The steady test starts after min_time on this grid, sequenced or not: after the
+        // interpolation the C_d first settles fast (the boundary layer thinning to this
+        // grid) and then drifts slowly with the wake; a 2 D/U start stopped D/h 24 in that
+        // drift, 0.14 % above the run from rest (README).
+        let min_time = self.setup.min_time.max(1.0);
         self.fluid.reset_timings();
         let t0 = self.fluid.time();
         let mut record: Vec<(f64, [f64; 4])> = Vec::new();
