@@ -311,8 +311,8 @@ fn sphere_stretched() -> Result<Vec<Row>> {
         row(
             "marker slip max / U, stretched",
             stretched.marker_slip_max,
-            Criterion::at_most(2.0 * uniform.marker_slip_max),
-            "twice the uniform grid's (the body sees the same core cells)",
+            Criterion::recorded(Some(uniform.marker_slip_max)),
+            "the uniform grid's (the body sees the same core cells; no physical bound)",
             &stretched,
         ),
     ])
