@@ -88,6 +88,11 @@ pub struct IbmBench {
     pub predictor_share: f64,
     pub projection_share: f64,
     pub boundaries_share: f64,
+    /// Where the forcing's correction passes ran: "markers" (through the marker
+    /// coupling) or "grid".
+    pub corrections: String,
+    /// Stored marker couplings (0 on the grid).
+    pub marker_couplings: usize,
 }
 
 /// Full RK3 steps of the periodic fixed array that `ibmdem array` runs (the same set-up,
@@ -99,6 +104,7 @@ pub fn ibm(
     re: f64,
     d_over_dx: f64,
     steps: usize,
+    marker_space_corrections: bool,
 ) -> ibm::Result<IbmBench> {
     super::check_count("steps", steps, 1, 100_000)?;
     let array = ibm::arrays::array_flow(
@@ -109,6 +115,7 @@ pub fn ibm(
         ibm::arrays::ViscousStepping::Explicit,
     )?;
     let mut fluid = array.fluid;
+    fluid.set_marker_space_corrections(marker_space_corrections);
     let (wall, t) = timed_steps(&mut fluid, 2, steps)?;
     let share = |d: std::time::Duration| d.as_secs_f64() / t.total().as_secs_f64();
     let ib = fluid.immersed().expect("the array has bodies");
@@ -129,6 +136,13 @@ pub fn ibm(
         predictor_share: share(t.predictor),
         projection_share: share(t.projection),
         boundaries_share: share(t.boundaries),
+        corrections: if marker_space_corrections {
+            "markers"
+        } else {
+            "grid"
+        }
+        .into(),
+        marker_couplings: ib.marker_couplings().unwrap_or(0),
     })
 }
 

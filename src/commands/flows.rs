@@ -57,6 +57,10 @@ pub enum FlowCommand {
         /// Reynolds number ρ d U_s/μ of the mean flow (0: Stokes flow, advection off).
         #[arg(long, default_value_t = 20.0)]
         re: f64,
+        /// Where the forcing's correction passes run: in marker space through the marker
+        /// coupling (the default) or on the grid (the same forcing to round-off).
+        #[arg(long, value_enum, default_value_t = CorrectionSpace::Markers)]
+        corrections: CorrectionSpace,
         #[arg(long, default_value_t = 10)]
         steps: usize,
         #[arg(long)]
@@ -73,6 +77,13 @@ pub enum FlowCommand {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// Where the forcing's correction passes run (`ibm::ForcingParams::marker_space_corrections`).
+#[derive(Clone, Copy, PartialEq, ValueEnum)]
+pub enum CorrectionSpace {
+    Markers,
+    Grid,
 }
 
 #[derive(Clone, Copy, ValueEnum)]
@@ -156,6 +167,7 @@ pub fn run(command: FlowCommand) -> CliResult {
             d_over_dx,
             particles,
             re,
+            corrections,
             steps,
             json,
         } => {
@@ -174,11 +186,12 @@ pub fn run(command: FlowCommand) -> CliResult {
                 (BenchLattice::Bcc, None) => Lattice::BodyCentredCubic,
                 (BenchLattice::Fcc, None) => Lattice::FaceCentredCubic,
             };
-            let r = cases::bench::ibm(&lattice, phi, re, d_over_dx, steps)?;
+            let markers = corrections == CorrectionSpace::Markers;
+            let r = cases::bench::ibm(&lattice, phi, re, d_over_dx, steps, markers)?;
             emit(json, &r, |r| {
                 format!(
-                    "{} array φ {} Re {}, D/h {:.2}, {} spheres, {} markers, {} cells, {} threads: {:.1} ns/cell-step; shares: immersed boundary {:.0} %, poisson {:.0} %, predictor {:.0} %, projection {:.0} %, boundaries {:.0} %",
-                    r.lattice, r.phi, r.re, r.d_over_dx, r.particles, r.markers, r.cells, r.threads, r.ns_per_cell_step,
+                    "{} array φ {} Re {}, D/h {:.2}, {} spheres, {} markers, {} cells, {} threads, correction passes on the {}: {:.1} ns/cell-step; shares: immersed boundary {:.0} %, poisson {:.0} %, predictor {:.0} %, projection {:.0} %, boundaries {:.0} %",
+                    r.lattice, r.phi, r.re, r.d_over_dx, r.particles, r.markers, r.cells, r.threads, r.corrections, r.ns_per_cell_step,
                     100.0 * r.ibm_share, 100.0 * r.poisson_share, 100.0 * r.predictor_share, 100.0 * r.projection_share, 100.0 * r.boundaries_share
                 )
             })?;

@@ -733,6 +733,7 @@ pub fn periodic_array_heat(
         })
         .transpose()?;
     let ib = fluid.immersed().unwrap();
+    let slip = fluid.marker_slip().expect("an array has bodies");
     let mean = |f: &dyn Fn(&BodyLoads) -> [f64; 3]| {
         let mut m = [0.0; 3];
         for l in &settled.loads {
@@ -807,8 +808,8 @@ pub fn periodic_array_heat(
         force_per_particle: force,
         torque_per_particle: torque,
         lift_per_particle: [0.0, force[1], force[2]],
-        marker_slip_max: ib.slip_after_projection.max / u_s,
-        marker_slip_rms: ib.slip_after_projection.rms / u_s,
+        marker_slip_max: slip.max / u_s,
+        marker_slip_rms: slip.rms / u_s,
         forcing_residual_max: ib.max_slip / u_s,
         divergence: crate::diagnostics::scaled_divergence(fluid.velocity(), fluid.grid()),
         dt: settled.dt,

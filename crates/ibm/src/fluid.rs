@@ -488,6 +488,25 @@ impl Fluid {
         self.immersed.as_ref()
     }
 
+    /// Run the forcing's correction passes in marker space where no body's stencils move
+    /// (`on`, the default) or on the grid ([`crate::ForcingParams::marker_space_corrections`];
+    /// the forcing is the same to round-off). Without immersed bodies, nothing to switch.
+    pub fn set_marker_space_corrections(&mut self, on: bool) {
+        if let Some(ib) = &mut self.immersed {
+            ib.set_marker_space_corrections(on);
+        }
+    }
+
+    /// Slip of the current velocity at the markers of the immersed bodies (m/s; None
+    /// without bodies). After a step this is the slip of the projected end-of-step
+    /// velocity, which undoes part of the forcing: O(Δt) for direct forcing in a
+    /// fractional step. Measured on demand (one interpolation at every marker).
+    pub fn marker_slip(&self) -> Option<crate::immersed::Slip> {
+        self.immersed
+            .as_ref()
+            .map(|ib| ib.slip(&self.velocity, self.components))
+    }
+
     /// Carry heat: a temperature field at the cell centres, advanced in the flow's stages
     /// with its diffusion scheme ([`crate::temperature`]); every immersed body, present or
     /// added later, must then have a thermal condition ([`crate::body::Thermal`]).
@@ -746,7 +765,7 @@ impl Fluid {
         if let Some(ib) = &mut self.immersed {
             // A frozen velocity keeps the loads of the last step that solved it.
             if !self.velocity_frozen {
-                ib.finish_step(&self.velocity, self.components, dt, self.params.density);
+                ib.finish_step(&self.velocity, dt, self.params.density);
             }
             if let Some(t) = &mut self.temperature {
                 ib.finish_thermal_step(&t.field, dt, t.params.heat_capacity());
@@ -798,8 +817,9 @@ impl Fluid {
         self.predict_temperature(rk, dt);
         clock.lap(&mut self.timings.predictor);
         self.advance_outflow(stage_dt);
-        self.fill_star_ghosts();
         clock.lap(&mut self.timings.boundaries);
+        // The forcing reads no ghost value (its stencils wrap on periodic axes and weigh
+        // only unknowns on bounded ones), so the ghosts of u* are filled once, after it.
         if let Some(ib) = &mut self.immersed {
             // Moving markers sit where the body is when u* is reached, at the stage's end.
             ib.move_to(stage_end)?;
@@ -807,6 +827,8 @@ impl Fluid {
             self.force_temperature(stage_dt, 2.0 * rk.alpha);
             clock.lap(&mut self.timings.immersed);
         }
+        self.fill_star_ghosts();
+        clock.lap(&mut self.timings.boundaries);
         if self.params.diffusion == Diffusion::CrankNicolson {
             // The forcing of the explicit predictor is in the Helmholtz right-hand side, so
             // the implicit diffusion sees the bodies (forcing after the solve instead leaves
@@ -814,7 +836,6 @@ impl Fluid {
             // a second forcing then removes the slip the solve leaves at the markers
             // (Kempe & Fröhlich 2012 force the explicit estimate the same way).
             self.solve_viscous_implicitly(rk.alpha * dt)?;
-            self.fill_star_ghosts();
             self.solve_temperature_implicitly(rk.alpha * dt)?;
             clock.lap(&mut self.timings.helmholtz);
             if self.immersed.is_some() {
@@ -822,6 +843,8 @@ impl Fluid {
                 self.force_temperature(stage_dt, 2.0 * rk.alpha);
                 clock.lap(&mut self.timings.immersed);
             }
+            self.fill_star_ghosts();
+            clock.lap(&mut self.timings.boundaries);
         }
         let rhs_mean = self.solve_pressure_correction(stage_dt)?;
         clock.lap(&mut self.timings.poisson);
@@ -1063,7 +1086,6 @@ impl Fluid {
 
     fn force_immersed_bodies(&mut self, stage_dt: f64, weight: f64) -> Result<()> {
         let ib = self.immersed.as_mut().expect("checked by the caller");
-        let refresh = ib.near_boundary();
         let corrections = match self.params.diffusion {
             Diffusion::Explicit => ib.params.corrections,
             Diffusion::CrankNicolson => ib.params.corrections_crank_nicolson,
@@ -1075,11 +1097,7 @@ impl Fluid {
             weight,
             self.params.density,
             corrections,
-        )?;
-        if refresh {
-            self.fill_star_ghosts();
-        }
-        Ok(())
+        )
     }
 
     fn solve_pressure_correction(&mut self, stage_dt: f64) -> Result<f64> {

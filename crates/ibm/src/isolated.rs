@@ -801,6 +801,7 @@ impl IsolatedBody {
         };
         let heat = self.setup.prandtl.is_some();
         let ib = self.fluid.immersed().expect("set at construction");
+        let slip = self.fluid.marker_slip().expect("set at construction");
         let torque = self.torque_coefficient();
         // Lift along +y times the sign of the parameter; the Magnus direction is −y for W > 0.
         let along_y = |param: Option<f64>, positive: f64| {
@@ -839,8 +840,8 @@ impl IsolatedBody {
             steps: record.len() as u64,
             cells: self.fluid.grid().cells(),
             grid: self.fluid.grid().n,
-            marker_slip_max: ib.slip_after_projection.max,
-            marker_slip_rms: ib.slip_after_projection.rms,
+            marker_slip_max: slip.max,
+            marker_slip_rms: slip.rms,
             forcing_residual_max: ib.max_slip,
             divergence: diagnostics::scaled_divergence(self.fluid.velocity(), self.fluid.grid()),
             dt,

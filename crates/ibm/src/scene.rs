@@ -36,6 +36,8 @@
 //! corrections = 2            # explicit diffusion; with diffusion = "crank-nicolson"
 //! # corrections_crank_nicolson = 4   # instead (each of its two forcings per stage)
 //! retraction = 0.3            # r_d / h
+//! # marker_space_corrections = false  # every correction pass on the grid (default: in
+//! #                          # marker space for bodies that stay put; equal to round-off)
 //!
 //! [[bodies]]
 //! shape = "sphere"            # or "cylinder" (2-D)
@@ -378,6 +380,14 @@ pub struct ForcingSpec {
     pub corrections_crank_nicolson: Option<usize>,
     #[serde(default = "default_retraction")]
     pub retraction: f64,
+    /// Correction passes in marker space where no body's stencils move (default true;
+    /// [`ForcingParams::marker_space_corrections`]).
+    #[serde(default = "default_marker_space_corrections")]
+    pub marker_space_corrections: bool,
+}
+
+fn default_marker_space_corrections() -> bool {
+    ForcingParams::default().marker_space_corrections
 }
 
 fn default_retraction() -> f64 {
@@ -391,6 +401,7 @@ impl Default for ForcingSpec {
             corrections: None,
             corrections_crank_nicolson: None,
             retraction: default_retraction(),
+            marker_space_corrections: default_marker_space_corrections(),
         }
     }
 }
@@ -1004,6 +1015,7 @@ impl Scene {
                 .corrections_crank_nicolson
                 .unwrap_or(ForcingParams::default().corrections_crank_nicolson),
             retraction: self.forcing.retraction,
+            marker_space_corrections: self.forcing.marker_space_corrections,
         };
         let bodies = self.bodies()?;
         let mut grid = Grid::new(d.cells, d.spacing)?.with_origin(d.origin);

@@ -24,6 +24,7 @@
 //! `contacts` (their collisions through `dem`, the collision log).
 
 pub mod contacts;
+mod coupling;
 pub mod kernel;
 pub mod markers;
 mod motion;
@@ -59,6 +60,11 @@ pub struct ForcingParams {
     pub corrections_crank_nicolson: usize,
     /// Marker retraction r_d / h (default 0.3).
     pub retraction: f64,
+    /// Run the correction passes in marker space where no body's stencils move
+    /// ([`coupling`]; default on): the same forcing to round-off, with one interpolation
+    /// and one spreading per forcing instead of 1 + `corrections` of each. Off, every pass
+    /// interpolates from and spreads into the grid.
+    pub marker_space_corrections: bool,
 }
 
 impl Default for ForcingParams {
@@ -68,6 +74,7 @@ impl Default for ForcingParams {
             corrections: 2,
             corrections_crank_nicolson: 4,
             retraction: markers::DEFAULT_RETRACTION,
+            marker_space_corrections: true,
         }
     }
 }
@@ -98,6 +105,11 @@ pub struct ImmersedBoundaries {
     loads: Vec<BodyLoads>,
     /// Marker forces of the current pass, per body (allocated once).
     scratch: Vec<Vec<[f64; 3]>>,
+    /// The velocity interpolated at each marker in the current pass, per body (m/s).
+    interpolated: Vec<Vec<[f64; 3]>>,
+    /// The marker coupling of bodies whose stencils stay put (None: not built since the
+    /// last stencil rebuild, or some body's stencils move every stage).
+    coupling: Option<coupling::MarkerCoupling>,
     /// Per body: every marker's stencils for the three velocity components and the
     /// cell-centred temperature (`stencil::MarkerStencil`).
     stencils: Vec<Stencils>,
@@ -107,9 +119,6 @@ pub struct ImmersedBoundaries {
     /// Largest |U_body − U| at the markers before the last forcing pass of the last
     /// stage (m/s): what the correction passes leave of the forcing problem.
     pub max_slip: f64,
-    /// Slip of the end-of-step velocity, i.e. after the projection, which undoes part of
-    /// the forcing: O(Δt) for direct forcing in a fractional step (m/s).
-    pub slip_after_projection: Slip,
     /// Whether some stencil node lies within the ghost width of a domain face, so that
     /// the ghost values derived from the forced field must be refreshed after forcing.
     near_boundary: bool,
@@ -210,7 +219,7 @@ impl ImmersedBoundaries {
             });
         }
         let n = bodies.len();
-        let scratch = markers
+        let scratch: Vec<Vec<[f64; 3]>> = markers
             .iter()
             .map(|m| vec![[0.0; 3]; m.offsets.len()])
             .collect();
@@ -221,11 +230,12 @@ impl ImmersedBoundaries {
             markers,
             accumulating: vec![BodyLoads::default(); n],
             loads: vec![BodyLoads::default(); n],
+            interpolated: scratch.clone(),
             scratch,
+            coupling: None,
             stencils: Vec::new(),
             active: Vec::new(),
             max_slip: 0.0,
-            slip_after_projection: Slip::default(),
             near_boundary: false,
             cell_volume: grid.h.powi(3),
             layout: None,
@@ -415,6 +425,14 @@ impl ImmersedBoundaries {
         select: impl Fn(usize, &Body) -> bool + Sync,
     ) -> Result<()> {
         use rayon::prelude::*;
+        if self
+            .bodies
+            .iter()
+            .enumerate()
+            .any(|(b, body)| select(b, body))
+        {
+            self.coupling = None;
+        }
         let kernel = self.params.kernel;
         let heat = self.thermal.is_some();
         let (bodies, markers) = (&self.bodies, &self.markers);
@@ -581,8 +599,11 @@ impl ImmersedBoundaries {
 
     /// Multi-direct forcing of the predicted velocity `star` over one stage of length
     /// `stage_dt`, one pass plus `corrections`; `weight` = 2α_k for the step average;
-    /// `density` ρ (kg/m³). Each pass interpolates every marker from the same field (in
-    /// parallel), then spreads all the forces.
+    /// `density` ρ (kg/m³). Each pass interpolates every marker from the same field, sets
+    /// the marker forces and spreads them. Where no body's stencils move (and
+    /// [`ForcingParams::marker_space_corrections`] is on), the passes after the first
+    /// interpolate through the marker coupling instead, and the forces summed over the
+    /// passes are spread once ([`coupling`]).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn force_stage(
         &mut self,
@@ -593,93 +614,180 @@ impl ImmersedBoundaries {
         density: f64,
         corrections: usize,
     ) -> Result<()> {
-        use rayon::prelude::*;
-        let mut slip: f64 = 0.0;
+        self.prepare_coupling();
+        if let Some(coupling) = &mut self.coupling {
+            coupling.clear_total();
+        }
+        let mut slip = 0.0;
         for pass in 0..=corrections {
-            // Interpolation: parallel over bodies and, within a body, over markers (one
-            // rayon job per pass, not one per body: dense arrays have many small bodies).
-            let fields = [star[0].data(), star[1].data(), star[2].data()];
-            let pass_slip = self
-                .bodies
-                .par_iter()
-                .zip(self.markers.par_iter())
+            if pass == 0 || self.coupling.is_none() {
+                self.interpolate_markers(star, components);
+            }
+            // The slip before the last pass: what the corrections leave.
+            slip = self.marker_forces(components, stage_dt, weight, density);
+            match &mut self.coupling {
+                Some(coupling) => {
+                    coupling.add_to_total(&self.scratch);
+                    if pass < corrections {
+                        coupling.apply(&self.scratch, stage_dt, &mut self.interpolated);
+                    }
+                }
+                None => self.spread_forces(star, components, stage_dt, &self.scratch),
+            }
+        }
+        if let Some(coupling) = &self.coupling {
+            self.spread_forces(star, components, stage_dt, &coupling.total);
+        }
+        self.max_slip = slip;
+        Ok(())
+    }
+
+    pub(crate) fn set_marker_space_corrections(&mut self, on: bool) {
+        self.params.marker_space_corrections = on;
+        if !on {
+            self.coupling = None;
+        }
+    }
+
+    /// Stored marker couplings (pairs of markers whose stencils share a node, counted
+    /// both ways; 28 bytes each), if the correction passes run in marker space.
+    pub fn marker_couplings(&self) -> Option<usize> {
+        self.coupling.as_ref().map(|c| c.entries())
+    }
+
+    /// Build the marker coupling if it is wanted, no body's stencils move and it is not
+    /// built (it is dropped whenever a stencil is rebuilt); none where some body's
+    /// stencils move every stage.
+    fn prepare_coupling(&mut self) {
+        if !self.params.marker_space_corrections || self.bodies.iter().any(stencils_move) {
+            self.coupling = None;
+        } else if self.coupling.is_none() {
+            let (grid, periodic) = self.layout.as_ref().expect("attached before forcing");
+            self.coupling = Some(coupling::MarkerCoupling::build(
+                grid,
+                *periodic,
+                &self.bodies,
+                &self.markers,
+                &self.stencils,
+            ));
+        }
+    }
+
+    /// Interpolate the velocity components of `star` at every marker into `interpolated`,
+    /// in parallel over bodies and, within a body, over markers (one rayon job, not one
+    /// per body: dense arrays have many small bodies). One component at a time: the three
+    /// fields' values at one node share cache sets when the field size is a power of two,
+    /// and a marker's 27 rows in all three at once then evict each other from L1.
+    fn interpolate_markers(&mut self, star: &[Field; 3], components: usize) {
+        use rayon::prelude::*;
+        for c in 0..components {
+            let field = star[c].data();
+            self.interpolated
+                .par_iter_mut()
                 .zip(self.stencils.par_iter())
-                .zip(self.active.par_iter())
-                .zip(self.scratch.par_iter_mut())
-                .map(|((((body, set), stencils), active), forces)| {
-                    forces
+                .for_each(|(velocity, stencils)| {
+                    velocity
                         .par_iter_mut()
-                        .zip(set.offsets.par_iter())
                         .enumerate()
                         .with_min_len(64)
-                        .map(|(m, (f, o))| {
+                        .for_each(|(m, u)| u[c] = stencils.interpolate(c, field, m));
+                });
+        }
+    }
+
+    /// The marker forces F = (U_body − I u*)/Δt from `interpolated` into `scratch`
+    /// (m/s²; zero at inactive markers), in parallel; their reaction on each body,
+    /// −ρ Σ F ΔV and its moment about the centre, added to the step's loads (weighted by
+    /// `weight` = 2α_k) and, for free bodies, to the stage's (summed in marker order).
+    /// Returns the largest slip |U_body − I u*| (m/s).
+    fn marker_forces(
+        &mut self,
+        components: usize,
+        stage_dt: f64,
+        weight: f64,
+        density: f64,
+    ) -> f64 {
+        use rayon::prelude::*;
+        self.bodies
+            .par_iter()
+            .zip(self.markers.par_iter())
+            .zip(self.active.par_iter())
+            .zip(self.interpolated.par_iter())
+            .zip(self.scratch.par_iter_mut())
+            .zip(self.accumulating.par_iter_mut())
+            .zip(self.stage_loads.par_iter_mut())
+            .map(
+                |((((((body, set), active), velocity), forces), step), stage)| {
+                    let slip = forces
+                        .par_iter_mut()
+                        .enumerate()
+                        .with_min_len(64)
+                        .map(|(m, f)| {
                             if !active[m] {
                                 *f = [0.0; 3];
                                 return 0.0;
                             }
-                            let x = [
-                                body.centre[0] + o[0],
-                                body.centre[1] + o[1],
-                                body.centre[2] + o[2],
-                            ];
-                            let target = body.velocity_at(x);
+                            let o = set.offsets[m];
+                            let target = body.velocity_at([0, 1, 2].map(|a| body.centre[a] + o[a]));
                             let mut s: f64 = 0.0;
                             for c in 0..components {
-                                let u = stencils.interpolate(c, fields[c], m);
-                                f[c] = (target[c] - u) / stage_dt;
-                                s = s.max((target[c] - u).abs());
+                                let slip = target[c] - velocity[m][c];
+                                f[c] = slip / stage_dt;
+                                s = s.max(slip.abs());
                             }
                             s
                         })
-                        .reduce(|| 0.0, f64::max)
-                })
-                .reduce(|| 0.0, f64::max);
-            if pass == corrections {
-                slip = pass_slip;
-            }
-            // Spreading: the components are independent fields, so they are spread in
-            // parallel (each a serial scatter over the markers of every body).
-            let cell = self.cell_volume;
-            let (markers, scratch, stencils) = (&self.markers, &self.scratch, &self.stencils);
-            star.par_iter_mut()
-                .take(components)
-                .enumerate()
-                .for_each(|(c, field)| {
-                    let data = field.data_mut();
-                    for (b, set) in markers.iter().enumerate() {
-                        let scale = stage_dt * set.volume / cell;
-                        for (m, f) in scratch[b].iter().enumerate() {
-                            stencils[b].spread(c, data, m, f[c] * scale);
-                        }
-                    }
-                });
-            for (b, set) in self.markers.iter().enumerate() {
-                let acc = &mut self.accumulating[b];
-                let free = self.bodies[b].motion.is_free();
-                for (o, f) in set.offsets.iter().zip(&self.scratch[b]) {
-                    // Reaction on the body: −ρ F ΔV, and its moment about the centre.
-                    let fb = f.map(|v| -density * v * set.volume);
-                    let t = [
-                        o[1] * fb[2] - o[2] * fb[1],
-                        o[2] * fb[0] - o[0] * fb[2],
-                        o[0] * fb[1] - o[1] * fb[0],
-                    ];
-                    for a in 0..3 {
-                        acc.force[a] += weight * fb[a];
-                        acc.torque[a] += weight * t[a];
-                    }
-                    if free {
-                        let stage = &mut self.stage_loads[b];
+                        .reduce(|| 0.0, f64::max);
+                    let free = body.motion.is_free();
+                    for (o, f) in set.offsets.iter().zip(forces.iter()) {
+                        let fb = f.map(|v| -density * v * set.volume);
+                        let t = [
+                            o[1] * fb[2] - o[2] * fb[1],
+                            o[2] * fb[0] - o[0] * fb[2],
+                            o[0] * fb[1] - o[1] * fb[0],
+                        ];
                         for a in 0..3 {
-                            stage.force[a] += fb[a];
-                            stage.torque[a] += t[a];
+                            step.force[a] += weight * fb[a];
+                            step.torque[a] += weight * t[a];
                         }
+                        if free {
+                            for a in 0..3 {
+                                stage.force[a] += fb[a];
+                                stage.torque[a] += t[a];
+                            }
+                        }
+                    }
+                    slip
+                },
+            )
+            .reduce(|| 0.0, f64::max)
+    }
+
+    /// Spread marker forces `forces` (per body and marker, m/s²) over `stage_dt` into
+    /// `star`. The components are independent fields, so they are spread in parallel (each
+    /// a serial scatter over the markers of every body).
+    fn spread_forces(
+        &self,
+        star: &mut [Field; 3],
+        components: usize,
+        stage_dt: f64,
+        forces: &[Vec<[f64; 3]>],
+    ) {
+        use rayon::prelude::*;
+        let cell = self.cell_volume;
+        let (markers, stencils) = (&self.markers, &self.stencils);
+        star.par_iter_mut()
+            .take(components)
+            .enumerate()
+            .for_each(|(c, field)| {
+                let data = field.data_mut();
+                for (b, set) in markers.iter().enumerate() {
+                    let scale = stage_dt * set.volume / cell;
+                    for (m, f) in forces[b].iter().enumerate() {
+                        stencils[b].spread(c, data, m, f[c] * scale);
                     }
                 }
-            }
-        }
-        self.max_slip = slip;
-        Ok(())
+            });
     }
 
     /// Slip of `velocity` at the markers (parallel over bodies and markers, with fixed
@@ -775,16 +883,8 @@ impl ImmersedBoundaries {
     /// Close a step of length `dt`: add the rate of change of the fluid momentum inside
     /// each body, ρ d/dt ∫_body u dV (and its moment), to the step-averaged IBM reaction —
     /// the load on the body is F = −ρ Σ F_l ΔV_l + ρ d/dt ∫_body u dV (Uhlmann 2005,
-    /// Breugem 2012), the second term evaluated over the step; publish the loads and the
-    /// slip of the projected end-of-step velocity.
-    pub(crate) fn finish_step(
-        &mut self,
-        velocity: &[Field; 3],
-        components: usize,
-        dt: f64,
-        density: f64,
-    ) {
-        self.slip_after_projection = self.slip(velocity, components);
+    /// Breugem 2012), the second term evaluated over the step; publish the loads.
+    pub(crate) fn finish_step(&mut self, velocity: &[Field; 3], dt: f64, density: f64) {
         let mut now = std::mem::take(&mut self.momentum_scratch);
         self.measure_internal_momentum(velocity, &mut now);
         if let Some(before) = &self.internal_momentum {
@@ -804,6 +904,19 @@ impl ImmersedBoundaries {
         std::mem::swap(&mut self.loads, &mut self.accumulating);
         self.accumulating.fill(BodyLoads::default());
     }
+}
+
+/// Whether a body's markers move over a stage (prescribed translation, or free and not
+/// held in place), so that its stencils are rebuilt every stage.
+fn stencils_move(body: &Body) -> bool {
+    body.follows_prescribed_path()
+        || matches!(
+            body.motion,
+            Motion::Free {
+                fixed_position: false,
+                ..
+            }
+        )
 }
 
 /// Distance (m) between two points, the minimum image on periodic axes; flat (2-D) axes

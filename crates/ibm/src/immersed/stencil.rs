@@ -59,6 +59,30 @@ impl MarkerStencil {
         sum
     }
 
+    /// Per velocity component, Σ_n w(n) w'(n) over the nodes this stencil and `other`
+    /// share: the product over the axes of the 1-D weights' overlaps (nodes matched by
+    /// stored index, so periodic wraps count), `width` nodes per axis.
+    pub(crate) fn overlap(&self, other: &MarkerStencil, width: [usize; 3]) -> [f64; 3] {
+        let mut axis = [[0.0; 2]; 3];
+        for a in 0..3 {
+            for l in 0..2 {
+                let (i, w) = (&self.index[a][l], &self.weights[a][l]);
+                let (j, v) = (&other.index[a][l], &other.weights[a][l]);
+                for p in 0..width[a] {
+                    for q in 0..width[a] {
+                        if i[p] == j[q] {
+                            axis[a][l] += w[p] * v[q];
+                        }
+                    }
+                }
+            }
+            if axis[a] == [0.0; 2] {
+                return [0.0; 3];
+            }
+        }
+        [0, 1, 2].map(|c| (0..3).map(|a| axis[a][Self::location(c, a)]).product())
+    }
+
     /// u += amount · w_x w_y w_z at the nodes.
     #[inline(always)]
     fn spread(
