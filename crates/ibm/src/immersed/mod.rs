@@ -675,24 +675,24 @@ impl ImmersedBoundaries {
 
     /// Interpolate the velocity components of `star` at every marker into `interpolated`,
     /// in parallel over bodies and, within a body, over markers (one rayon job, not one
-    /// per body: dense arrays have many small bodies). One component at a time: the three
-    /// fields' values at one node share cache sets when the field size is a power of two,
-    /// and a marker's 27 rows in all three at once then evict each other from L1.
+    /// per body: dense arrays have many small bodies).
     fn interpolate_markers(&mut self, star: &[Field; 3], components: usize) {
         use rayon::prelude::*;
-        for c in 0..components {
-            let field = star[c].data();
-            self.interpolated
-                .par_iter_mut()
-                .zip(self.stencils.par_iter())
-                .for_each(|(velocity, stencils)| {
-                    velocity
-                        .par_iter_mut()
-                        .enumerate()
-                        .with_min_len(64)
-                        .for_each(|(m, u)| u[c] = stencils.interpolate(c, field, m));
-                });
-        }
+        let fields = [star[0].data(), star[1].data(), star[2].data()];
+        self.interpolated
+            .par_iter_mut()
+            .zip(self.stencils.par_iter())
+            .for_each(|(velocity, stencils)| {
+                velocity
+                    .par_iter_mut()
+                    .enumerate()
+                    .with_min_len(64)
+                    .for_each(|(m, u)| {
+                        for c in 0..components {
+                            u[c] = stencils.interpolate(c, fields[c], m);
+                        }
+                    });
+            });
     }
 
     /// The marker forces F = (U_body − I u*)/Δt from `interpolated` into `scratch`
