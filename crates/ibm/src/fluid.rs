@@ -818,8 +818,8 @@ impl Fluid {
         clock.lap(&mut self.timings.predictor);
         self.advance_outflow(stage_dt);
         clock.lap(&mut self.timings.boundaries);
-        // The forcing reads no ghost value (its stencils wrap on periodic axes and weigh
-        // only unknowns on bounded ones), so the ghosts of u* are filled once, after it.
+        // The forcing gives ghost values no weight (its stencils wrap on periodic axes and
+        // weigh only unknowns on bounded ones), so the ghosts of u* are filled once, after it.
         if let Some(ib) = &mut self.immersed {
             // Moving markers sit where the body is when u* is reached, at the stage's end.
             ib.move_to(stage_end)?;

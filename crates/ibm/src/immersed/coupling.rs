@@ -3,11 +3,13 @@
 //!
 //! A multi-direct forcing pass interpolates u*, sets F = (U − I u*)/Δt and adds the
 //! spread Δt S F to u*; since I and S are linear, the next pass's interpolation is
-//! I u* + Δt A F without touching the grid. Bodies whose stencils stay put (fixed and
-//! spinning bodies, held free bodies) therefore run their correction passes here, in
-//! marker space, and spread the sum of the passes' forces once per forcing: one
+//! I u* + Δt A F without touching the grid. When every body's stencils stay put (fixed
+//! and spinning bodies, held free bodies), the correction passes therefore run here, in
+//! marker space, and the sum of the passes' forces is spread once per forcing: one
 //! interpolation and one spreading per forcing instead of 1 + `corrections` of each (the
-//! result equals the grid passes' to round-off; `force_stage` checks it in the tests).
+//! result equals the grid passes' to round-off: the test
+//! `marker_space_corrections_equal_grid_passes`). Memory: 28 bytes per coupling, about
+//! 36 per marker of a 3-point kernel (1 kB per marker).
 //!
 //! With the kernel's tensor-product stencils, A_lm = Π_a Σ_i w_l^a(i) w_m^a(i) (the 1-D
 //! weights summed over the nodes the two stencils share along each axis), times the
@@ -48,6 +50,7 @@ impl MarkerCoupling {
         bodies: &[Body],
         markers: &[MarkerSet],
         stencils: &[Stencils],
+        cell_volume: f64,
     ) -> Self {
         let mut first = Vec::with_capacity(bodies.len());
         let mut owner = Vec::new();
@@ -55,7 +58,6 @@ impl MarkerCoupling {
             first.push(owner.len());
             owner.extend((0..set.offsets.len() as u32).map(|m| (b as u32, m)));
         }
-        let cell_volume = grid.h.powi(3);
         let Some(width) = stencils.first().map(|s| s.width) else {
             return Self::default();
         };
@@ -222,7 +224,11 @@ impl Bins {
                     .fold(f64::NEG_INFINITY, f64::max);
                 (lo, hi - lo)
             };
-            count[a] = ((extent / span).floor() as usize).max(1);
+            // Boxes wider than the span are only slower to search: at most about twice
+            // the cube root of the markers per axis, so that a large periodic box with few
+            // bodies does not get a huge empty box grid.
+            let limit = 2 * (positions.len() as f64).cbrt().ceil() as usize + 1;
+            count[a] = ((extent / span).floor() as usize).clamp(1, limit);
             low[a] = lo;
             size[a] = extent / count[a] as f64;
         }
@@ -335,15 +341,16 @@ mod tests {
     use crate::field::Field;
     use crate::grid::{Axis, Grid};
 
-    /// One stage's forcing of a smooth u* from `bodies`, correction passes in marker space
-    /// (`on`) or on the grid: the forced field, the step's loads, the last pass's slip and
-    /// whether a coupling was built.
+    /// One stage's forcing of a smooth u* (`components` of it) from `bodies`, correction
+    /// passes in marker space (`on`) or on the grid: the forced field, the step's loads,
+    /// the last pass's slip and whether a coupling was built.
     fn force_once(
         grid: &Grid,
         bcs: &BoundaryConditions,
         bodies: &[Body],
         params: ForcingParams,
         corrections: usize,
+        components: usize,
     ) -> ([Field; 3], Vec<BodyLoads>, f64, bool) {
         let mut ib = ImmersedBoundaries::new(grid, bodies.to_vec(), params).unwrap();
         ib.attach(grid, bcs).unwrap();
@@ -355,36 +362,58 @@ mod tests {
             });
             u
         });
-        ib.force_stage(&mut star, 3, 0.01, 1.0, 1000.0, corrections)
+        ib.force_stage(&mut star, components, 0.01, 1.0, 1000.0, corrections)
             .unwrap();
         let built = ib.marker_couplings().is_some();
         (star, ib.accumulating.clone(), ib.max_slip, built)
     }
 
     /// The correction passes in marker space give the grid passes' forcing to round-off
-    /// (1e-12 relative; the two differ only in the order of summation): two spheres whose
-    /// stencils overlap, one wrapping across a periodic face, spinning; with no-slip walls
-    /// close to both (the renormalised kernel) and without; both kernels; 2 and 4
-    /// corrections (explicit and Crank–Nicolson defaults).
+    /// (the two differ only in the order of summation: 1e-12 on a field of order 1, and
+    /// relative on the loads and the slip): two spinning spheres whose stencils overlap (a
+    /// gap of h/2), a smaller one (other marker volumes) wrapping across two periodic
+    /// faces; with no-slip walls close to the first two (the renormalised kernel) and
+    /// without; both kernels; 2 and 4 corrections (the explicit and Crank–Nicolson
+    /// defaults); and two cylinders on a 2-D grid.
     #[test]
     fn marker_space_corrections_equal_grid_passes() {
         let grid = Grid::new([20, 18, 16], 0.1)
             .unwrap()
             .with_ghost_layers(3)
             .unwrap();
-        // Radius 0.45 (D/h 9); centres 0.95 apart along x across the periodic face
-        // (a gap of h/2), 0.05 above the z = 0 face.
+        // Radius 0.45 (D/h 9): centres 0.95 apart along x, 0.05 above the z = 0 face.
         let sphere = Shape::Sphere { radius: 0.45 };
         let bodies = [
             Body::fixed(sphere, [0.52, 0.9, 0.5]).with_angular_velocity([0.0, 0.0, 2.0]),
             Body::fixed(sphere, [1.47, 0.8, 0.5]).with_angular_velocity([1.0, 0.0, 0.0]),
-            Body::fixed(sphere, [0.03, 0.2, 1.05]),
+            Body::fixed(Shape::Sphere { radius: 0.35 }, [0.03, 0.05, 1.05]),
         ];
-        for walls in [false, true] {
+        let flat = Grid::new([24, 20, 1], 0.1)
+            .unwrap()
+            .with_ghost_layers(3)
+            .unwrap();
+        let cylinder = Shape::Cylinder { radius: 0.5 };
+        let discs = [
+            Body::fixed(cylinder, [0.6, 1.0, 0.05]).with_angular_velocity([0.0, 0.0, 1.0]),
+            Body::fixed(cylinder, [1.75, 0.9, 0.05]),
+        ];
+        let cases = [
+            (&grid, &bodies[..], false),
+            (&grid, &bodies[..], true),
+            (&flat, &discs[..], false),
+        ];
+        for (grid, bodies, walls) in cases {
+            let components = if grid.n[2] == 1 { 2 } else { 3 };
             let mut bcs = BoundaryConditions::periodic();
             if walls {
                 bcs = bcs.with_both(Axis::Z, VelocityBc::no_slip());
             }
+            let case = |kernel, corrections| {
+                format!(
+                    "{:?} grid, walls {walls}, {kernel:?}, {corrections} corrections",
+                    grid.n
+                )
+            };
             for kernel in [Kernel::Roma3, Kernel::Peskin4] {
                 for corrections in [2, 4] {
                     let params = |on| ForcingParams {
@@ -392,12 +421,12 @@ mod tests {
                         marker_space_corrections: on,
                         ..ForcingParams::default()
                     };
-                    let (coupled, loads, slip, built) =
-                        force_once(&grid, &bcs, &bodies, params(true), corrections);
-                    let (field, grid_loads, grid_slip, _) =
-                        force_once(&grid, &bcs, &bodies, params(false), corrections);
+                    let run =
+                        |on| force_once(grid, &bcs, bodies, params(on), corrections, components);
+                    let (coupled, loads, slip, built) = run(true);
+                    let (field, grid_loads, grid_slip, _) = run(false);
                     assert!(built);
-                    let case = format!("walls {walls}, {kernel:?}, {corrections} corrections");
+                    let case = case(kernel, corrections);
                     for c in 0..3 {
                         let diff = coupled[c]
                             .data()
@@ -423,15 +452,16 @@ mod tests {
         }
     }
 
-    /// A translating body's stencils move every stage: no coupling is built, and a body
-    /// placed elsewhere between steps drops the coupling until the next forcing.
+    /// A translating body's stencils move every stage: no coupling is built. A body placed
+    /// elsewhere between steps drops the coupling until the next forcing; one given a new
+    /// spin where it is keeps it.
     #[test]
     fn moving_stencils_force_on_the_grid() {
         let grid = Grid::new([16, 16, 16], 0.1).unwrap();
         let bcs = BoundaryConditions::periodic();
         let sphere = Shape::Sphere { radius: 0.4 };
         let moving = [Body::fixed(sphere, [0.8, 0.8, 0.8]).with_velocity([1.0, 0.0, 0.0])];
-        let (.., built) = force_once(&grid, &bcs, &moving, ForcingParams::default(), 2);
+        let (.., built) = force_once(&grid, &bcs, &moving, ForcingParams::default(), 2, 3);
         assert!(!built);
         let mut ib = ImmersedBoundaries::new(
             &grid,
@@ -451,6 +481,13 @@ mod tests {
         ib.set_kinematics(0, k, 0.0).unwrap();
         assert!(ib.marker_couplings().is_none());
         ib.force_stage(&mut star, 3, 0.01, 1.0, 1.0, 2).unwrap();
+        assert!(ib.marker_couplings().is_some());
+        // Spun up where it is: stencils and coupling stay.
+        let spun = crate::body::Kinematics {
+            angular_velocity: [0.0, 3.0, 0.0],
+            ..k
+        };
+        ib.set_kinematics(0, spun, 0.1).unwrap();
         assert!(ib.marker_couplings().is_some());
     }
 }

@@ -7,7 +7,9 @@
 //! once after the Helmholtz solve): one forcing pass plus `corrections` passes
 //! (`corrections_crank_nicolson` with Crank–Nicolson),
 //! each interpolating the current u*, setting F_l = (U_body − U_l)/(2αΔt) at every
-//! marker, spreading it and adding it to u*. The force the fluid exerts on a body is the
+//! marker, spreading it and adding it to u*. Where no body's stencils move, the passes
+//! after the first run in marker space through the coupling A = I S instead, and their
+//! summed forces are spread once (`coupling`; the same forcing to round-off). The force the fluid exerts on a body is the
 //! reaction −ρ Σ_l F_l ΔV_l (summed over the passes), averaged over the step with the
 //! stage weights 2α_k, plus the rate of change of the fluid momentum inside the body
 //! (measured over each step from level-set volume fractions).
@@ -20,7 +22,7 @@
 //! after every stage it moved. Interpolation runs in parallel over markers.
 //!
 //! Submodules: `kernel` (the delta kernels), `markers` (marker sets), `stencil` (kernel
-//! stencils, interpolation and spreading), `motion` (Newton–Euler of free bodies),
+//! stencils, interpolation and spreading), `coupling` (the marker coupling), `motion` (Newton–Euler of free bodies),
 //! `contacts` (their collisions through `dem`, the collision log).
 
 pub mod contacts;
@@ -120,7 +122,8 @@ pub struct ImmersedBoundaries {
     /// stage (m/s): what the correction passes leave of the forcing problem.
     pub max_slip: f64,
     /// Whether some stencil node lies within the ghost width of a domain face, so that
-    /// the ghost values derived from the forced field must be refreshed after forcing.
+    /// the temperature's ghost values derived from the forced field must be refreshed
+    /// after its forcing (the velocity's ghosts are filled after the forcing anyway).
     near_boundary: bool,
     /// h³ (m³).
     cell_volume: f64,
@@ -556,15 +559,17 @@ impl ImmersedBoundaries {
         fits_bounded_faces(grid, periodic, b, &placed, self.contact_slack(grid))?;
         let previous = std::mem::replace(&mut self.bodies[b], placed);
         let this = |i: usize, _: &Body| i == b;
-        if !placed.follows_prescribed_path() {
+        if placed.follows_prescribed_path() {
+            let heat = self.thermal.is_some();
+            interior_faces(grid, periodic, &self.bodies[b], heat, &mut self.interior[b]);
+        } else if placed.centre != previous.centre {
+            // (A body at rest left where it is keeps its stencils and marker coupling: a
+            // caller may set its spin every step.)
             if let Err(e) = self.rebuild_geometry(grid, periodic, this) {
                 self.bodies[b] = previous;
                 self.rebuild_geometry(grid, periodic, this)?;
                 return Err(e);
             }
-        } else {
-            let heat = self.thermal.is_some();
-            interior_faces(grid, periodic, &self.bodies[b], heat, &mut self.interior[b]);
         }
         self.anchors[b] = (centre, time);
         // Its interior moved: the momenta (and heat) inside are remeasured before they are
@@ -614,7 +619,7 @@ impl ImmersedBoundaries {
         density: f64,
         corrections: usize,
     ) -> Result<()> {
-        self.prepare_coupling();
+        self.prepare_coupling(corrections);
         if let Some(coupling) = &mut self.coupling {
             coupling.clear_total();
         }
@@ -655,13 +660,14 @@ impl ImmersedBoundaries {
         self.coupling.as_ref().map(|c| c.entries())
     }
 
-    /// Build the marker coupling if it is wanted, no body's stencils move and it is not
-    /// built (it is dropped whenever a stencil is rebuilt); none where some body's
-    /// stencils move every stage.
-    fn prepare_coupling(&mut self) {
+    /// Build the marker coupling if it is wanted, there are passes to correct, no body's
+    /// stencils move and it is not built (it is dropped whenever a stencil is rebuilt);
+    /// none where some body's stencils move every stage (one such body sends every
+    /// body's passes to the grid).
+    fn prepare_coupling(&mut self, corrections: usize) {
         if !self.params.marker_space_corrections || self.bodies.iter().any(stencils_move) {
             self.coupling = None;
-        } else if self.coupling.is_none() {
+        } else if self.coupling.is_none() && corrections > 0 {
             let (grid, periodic) = self.layout.as_ref().expect("attached before forcing");
             self.coupling = Some(coupling::MarkerCoupling::build(
                 grid,
@@ -669,6 +675,7 @@ impl ImmersedBoundaries {
                 &self.bodies,
                 &self.markers,
                 &self.stencils,
+                self.cell_volume,
             ));
         }
     }
