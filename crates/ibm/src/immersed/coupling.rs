@@ -167,7 +167,10 @@ impl MarkerCoupling {
 
 /// Markers binned by position in boxes at least one stencil span wide, so that markers
 /// whose stencils can share a node lie in the same or adjacent boxes (wrapped on periodic
-/// axes).
+/// axes). (`dem::neighbour::NeighbourList` is the project's other cell list; its entries
+/// carry a contact history each, about 70 bytes, and a sphere cut-off that covers the
+/// per-axis reach would keep several times the candidates: these boxes hold only marker
+/// indices.)
 struct Bins {
     count: [usize; 3],
     periodic: [bool; 3],
@@ -377,10 +380,9 @@ mod tests {
     /// defaults); and two cylinders on a 2-D grid.
     #[test]
     fn marker_space_corrections_equal_grid_passes() {
-        let grid = Grid::new([20, 18, 16], 0.1)
-            .unwrap()
-            .with_ghost_layers(3)
-            .unwrap();
+        // h = 0.1 m, ghost layers for Peskin's 4-point kernel.
+        let grid_of = |n| Grid::new(n, 0.1).unwrap().with_ghost_layers(3).unwrap();
+        let grid = grid_of([20, 18, 16]);
         // Radius 0.45 (D/h 9): centres 0.95 apart along x, 0.05 above the z = 0 face.
         let sphere = Shape::Sphere { radius: 0.45 };
         let bodies = [
@@ -388,10 +390,7 @@ mod tests {
             Body::fixed(sphere, [1.47, 0.8, 0.5]).with_angular_velocity([1.0, 0.0, 0.0]),
             Body::fixed(Shape::Sphere { radius: 0.35 }, [0.03, 0.05, 1.05]),
         ];
-        let flat = Grid::new([24, 20, 1], 0.1)
-            .unwrap()
-            .with_ghost_layers(3)
-            .unwrap();
+        let flat = grid_of([24, 20, 1]);
         let cylinder = Shape::Cylinder { radius: 0.5 };
         let discs = [
             Body::fixed(cylinder, [0.6, 1.0, 0.05]).with_angular_velocity([0.0, 0.0, 1.0]),
